@@ -19,6 +19,7 @@ pub mod cage2;
 pub mod cage3;
 pub mod coords;
 pub mod deform;
+pub mod engine;
 pub mod error;
 pub mod kernels;
 pub mod store;

@@ -7,5 +7,6 @@ pub mod green2;
 pub mod green3;
 pub mod mvc2;
 pub mod mvc3;
+pub mod segment;
 pub mod somigliana2;
 pub mod somigliana3;

@@ -46,59 +46,69 @@ pub fn gauss_legendre01(n: usize) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// Adaptive Gauss–Legendre integration of a vector-valued `f` over `[a, b]`:
-/// compares one `order`-point rule with two on the halves and bisects until the
-/// difference is below `tol ×` the largest component of the result, or `depth` runs out.
-/// `N` is the number of components integrated together.
+/// compares one `order`-point rule with two on the halves and bisects while the
+/// difference exceeds the absolute tolerance `abs_tol` (split between the halves as
+/// `abs_tol/√2` each) and is above round-off (`1e-15 × ∫|f|` over the piece), or
+/// until `depth` runs out. `N` is the number of components integrated together.
 pub fn adaptive<const N: usize>(
     f: &dyn Fn(f64) -> [f64; N],
     a: f64,
     b: f64,
     rule: &(Vec<f64>, Vec<f64>),
+    abs_tol: f64,
+    depth: u32,
+) -> [f64; N] {
+    let whole = fixed_abs(f, a, b, rule).0;
+    rec(f, a, b, whole, rule, abs_tol, depth)
+}
+
+/// A fixed rule on `[a, b]`.
+pub fn fixed<const N: usize>(f: &dyn Fn(f64) -> [f64; N], a: f64, b: f64, rule: &(Vec<f64>, Vec<f64>)) -> [f64; N] {
+    fixed_abs(f, a, b, rule).0
+}
+
+/// A fixed rule on `[a, b]`, with the rule's estimate of `max_j ∫|f_j|`.
+fn fixed_abs<const N: usize>(f: &dyn Fn(f64) -> [f64; N], a: f64, b: f64, rule: &(Vec<f64>, Vec<f64>)) -> ([f64; N], f64) {
+    let mut s = [0.0; N];
+    let mut m = [0.0f64; N];
+    let h = b - a;
+    for (x, w) in rule.0.iter().zip(&rule.1) {
+        let v = f(a + h * x);
+        for j in 0..N {
+            s[j] += w * h * v[j];
+            m[j] += (w * h * v[j]).abs();
+        }
+    }
+    (s, m.iter().fold(0.0f64, |a, b| a.max(*b)))
+}
+
+fn rec<const N: usize>(
+    f: &dyn Fn(f64) -> [f64; N],
+    a: f64,
+    b: f64,
+    whole: [f64; N],
+    rule: &(Vec<f64>, Vec<f64>),
     tol: f64,
     depth: u32,
 ) -> [f64; N] {
-    fn fixed<const N: usize>(f: &dyn Fn(f64) -> [f64; N], a: f64, b: f64, rule: &(Vec<f64>, Vec<f64>)) -> [f64; N] {
-        let mut s = [0.0; N];
-        let h = b - a;
-        for (x, w) in rule.0.iter().zip(&rule.1) {
-            let v = f(a + h * x);
-            for j in 0..N {
-                s[j] += w * h * v[j];
-            }
-        }
-        s
+    let m = 0.5 * (a + b);
+    let (l, ml) = fixed_abs(f, a, m, rule);
+    let (r, mr) = fixed_abs(f, m, b, rule);
+    let mut err: f64 = 0.0;
+    let mut sum = [0.0; N];
+    for j in 0..N {
+        sum[j] = l[j] + r[j];
+        err = err.max((sum[j] - whole[j]).abs());
     }
-    fn rec<const N: usize>(
-        f: &dyn Fn(f64) -> [f64; N],
-        a: f64,
-        b: f64,
-        whole: [f64; N],
-        rule: &(Vec<f64>, Vec<f64>),
-        tol: f64,
-        depth: u32,
-    ) -> [f64; N] {
-        let m = 0.5 * (a + b);
-        let l = fixed(f, a, m, rule);
-        let r = fixed(f, m, b, rule);
-        let mut err: f64 = 0.0;
-        let mut mag: f64 = 0.0;
-        let mut sum = [0.0; N];
-        for j in 0..N {
-            sum[j] = l[j] + r[j];
-            err = err.max((sum[j] - whole[j]).abs());
-            mag = mag.max(sum[j].abs());
-        }
-        if depth == 0 || err <= tol * mag.max(1e-300) {
-            return sum;
-        }
-        let l2 = rec(f, a, m, l, rule, tol * 0.7, depth - 1);
-        let r2 = rec(f, m, b, r, rule, tol * 0.7, depth - 1);
-        let mut s = [0.0; N];
-        for j in 0..N {
-            s[j] = l2[j] + r2[j];
-        }
-        s
+    if depth == 0 || err <= tol || err <= 1e-15 * (ml + mr) {
+        return sum;
     }
-    let whole = fixed(f, a, b, rule);
-    rec(f, a, b, whole, rule, tol, depth)
+    let t = tol * std::f64::consts::FRAC_1_SQRT_2;
+    let l2 = rec(f, a, m, l, rule, t, depth - 1);
+    let r2 = rec(f, m, b, r, rule, t, depth - 1);
+    let mut s = [0.0; N];
+    for j in 0..N {
+        s[j] = l2[j] + r2[j];
+    }
+    s
 }

@@ -6,3 +6,4 @@
 
 pub mod gauss;
 pub mod kelvin;
+pub mod quad3;

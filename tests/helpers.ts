@@ -1,0 +1,43 @@
+// Shared helpers of the Node tests: a seeded RNG and small geometry.
+
+/** SplitMix32-style seeded RNG returning numbers in [0, 1). */
+export function rng(seed: number): () => number {
+  let s = seed >>> 0;
+  return () => {
+    s = (s + 0x9e3779b9) >>> 0;
+    let z = s;
+    z = Math.imul(z ^ (z >>> 16), 0x85ebca6b) >>> 0;
+    z = Math.imul(z ^ (z >>> 13), 0xc2b2ae35) >>> 0;
+    return ((z ^ (z >>> 16)) >>> 0) / 4294967296;
+  };
+}
+
+export const SQUARE = [0, 0, 2, 0, 2, 2, 0, 2];
+export const L_SHAPE = [0, 0, 3, 0, 3, 1, 1, 1, 1, 3, 0, 3];
+export function star(n = 5, r1 = 2, r2 = 0.8): number[] {
+  const out: number[] = [];
+  for (let i = 0; i < 2 * n; i++) {
+    const a = (i * Math.PI) / n;
+    const r = i % 2 === 0 ? r1 : r2;
+    out.push(r * Math.cos(a), r * Math.sin(a));
+  }
+  return out;
+}
+
+/** Similarity x ↦ s R(angle) x + t applied to flat 2D positions. */
+export function similarity2(p: ArrayLike<number>, s: number, angle: number, tx: number, ty: number): Float64Array {
+  const out = new Float64Array(p.length);
+  const c = Math.cos(angle);
+  const sn = Math.sin(angle);
+  for (let i = 0; i < p.length; i += 2) {
+    out[i] = s * (c * p[i] - sn * p[i + 1]) + tx;
+    out[i + 1] = s * (sn * p[i] + c * p[i + 1]) + ty;
+  }
+  return out;
+}
+
+export function maxAbsDiff(a: ArrayLike<number>, b: ArrayLike<number>): number {
+  let m = 0;
+  for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]));
+  return m;
+}

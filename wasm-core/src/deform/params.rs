@@ -1,0 +1,96 @@
+//! Deformation parameters (spec §4) with their ranges and defaults.
+
+use crate::error::Error;
+
+/// How the normal stretch of each face responds to the deformation (spec §4, step 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bulging {
+    /// `η = λ`.
+    None,
+    /// From the change of the solid angle (3D) or turning angle (2D) of the vertex normals.
+    SolidAngle,
+    /// From the signed volume (2D: area) swept between the registered rest cage and the deformed cage.
+    SweptVolume,
+}
+
+impl Bulging {
+    /// Parses `none`, `solid-angle`, `swept-volume`.
+    pub fn parse(s: &str) -> Result<Bulging, Error> {
+        match s {
+            "none" => Ok(Bulging::None),
+            "solid-angle" => Ok(Bulging::SolidAngle),
+            "swept-volume" => Ok(Bulging::SweptVolume),
+            _ => Err(Error::BadArgument {
+                message: format!("unknown bulging mode '{s}'; expected none, solid-angle or swept-volume"),
+            }),
+        }
+    }
+
+    /// The name accepted by [`Bulging::parse`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Bulging::None => "none",
+            Bulging::SolidAngle => "solid-angle",
+            Bulging::SweptVolume => "swept-volume",
+        }
+    }
+
+    /// From the integer code used at the wasm boundary (0, 1, 2).
+    pub fn from_code(c: u32) -> Result<Bulging, Error> {
+        match c {
+            0 => Ok(Bulging::None),
+            1 => Ok(Bulging::SolidAngle),
+            2 => Ok(Bulging::SweptVolume),
+            _ => Err(Error::BadArgument { message: format!("unknown bulging code {c}; expected 0, 1 or 2") }),
+        }
+    }
+}
+
+/// Somigliana deformation parameters. `Params::default()` is the spec's default:
+/// ν = 0.3, blend 0 (one global rotation), swept-volume bulging with σ = 0 (no bulging).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Params {
+    /// Poisson ratio ν ∈ [0, 0.5).
+    pub nu: f64,
+    /// β ∈ [0, 1]: 0 = one global rotation, 1 = fully local rotations.
+    pub blend: f64,
+    /// Bulging mode.
+    pub bulging: Bulging,
+    /// Bulging strength σ ≥ 0.
+    pub sigma: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params { nu: 0.3, blend: 0.0, bulging: Bulging::SweptVolume, sigma: 0.0 }
+    }
+}
+
+impl Params {
+    /// Checks every range, naming the parameter at fault.
+    ///
+    /// ```
+    /// use somigliana_core::deform::Params;
+    /// let p = Params { nu: 0.5, ..Params::default() };
+    /// assert_eq!(p.validate().unwrap_err().code(), "invalid-parameter");
+    /// ```
+    pub fn validate(&self) -> Result<(), Error> {
+        check_nu(self.nu)?;
+        if !(self.blend >= 0.0 && self.blend <= 1.0) {
+            return Err(Error::InvalidParameter { name: "blend", value: self.blend, range: "[0, 1]" });
+        }
+        if !(self.sigma >= 0.0 && self.sigma.is_finite()) {
+            return Err(Error::InvalidParameter { name: "sigma", value: self.sigma, range: "a finite number ≥ 0" });
+        }
+        Ok(())
+    }
+}
+
+/// Checks ν ∈ [0, 0.5).
+pub fn check_nu(nu: f64) -> Result<(), Error> {
+    if nu >= 0.0 && nu < 0.5 {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter { name: "nu", value: nu, range: "[0, 0.5)" })
+    }
+}

@@ -1,0 +1,792 @@
+//! Stored coordinates and the per-frame coefficients that turn them into deformed points.
+//!
+//! # Layout
+//! Each point owns one contiguous row of `row_len` numbers: first `vertex_stride` numbers
+//! for every cage vertex (in vertex order), then `face_stride` numbers for every face
+//! (2D: edge) in face order. Strides (ν-free, spec §3):
+//!
+//! | method | 2D vertex | 2D edge | 3D vertex | 3D face |
+//! |---|---|---|---|---|
+//! | Somigliana | `Qxx Qyy Qxy w` | `l gx gy` | `Qxx Qyy Qzz Qxy Qxz Qyz wx wy wz` | `a gx gy gz` |
+//! | Green | `φ` | `ψ` | `φ` | `ψ` |
+//! | MVC | `φ` | — | `φ` | — |
+//!
+//! Coordinates are computed in f64 and stored as f32 (the default) or f64.
+//!
+//! # Deformation
+//! Every method's deformed point is linear in the stored row: for a deformed cage the
+//! [`Frame`] holds a `row_len × width` coefficient matrix, and each point's output is its
+//! row times that matrix. For Somigliana with β > 0 the output also carries the `d×d`
+//! matrix `M(x) = Σ_i R_i T_i(x) R_iᵀ`, and the point is `M⁻¹ · rhs` (spec §4, step 7). The
+//! deformed cage's centroid `c` is subtracted from the cage vertices and added back after,
+//! which makes translations exact whatever the storage precision (`Σ T_i = I`).
+
+use crate::cage2::Cage2;
+use crate::cage3::Cage3;
+use crate::coords::{green2, green3, mvc2, mvc3, somigliana2, somigliana3};
+use crate::deform::somigliana2::Pose2;
+use crate::deform::somigliana3::{face_gradient, Pose3};
+use crate::error::Error;
+use crate::kernels::kelvin::traction_factors;
+use glam::{DMat2, DMat3, DVec2, DVec3};
+use std::f64::consts::PI;
+use std::ops::Range;
+
+/// The deformer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    Somigliana,
+    Green,
+    Mvc,
+}
+
+impl Method {
+    /// Parses `somigliana`, `green`, `mvc`.
+    pub fn parse(s: &str) -> Result<Method, Error> {
+        match s {
+            "somigliana" => Ok(Method::Somigliana),
+            "green" => Ok(Method::Green),
+            "mvc" => Ok(Method::Mvc),
+            _ => Err(Error::BadArgument { message: format!("unknown method '{s}'; expected somigliana, green or mvc") }),
+        }
+    }
+    /// From the integer code of the wasm boundary (0 Somigliana, 1 Green, 2 MVC).
+    pub fn from_code(c: u32) -> Result<Method, Error> {
+        match c {
+            0 => Ok(Method::Somigliana),
+            1 => Ok(Method::Green),
+            2 => Ok(Method::Mvc),
+            _ => Err(Error::BadArgument { message: format!("unknown method code {c}; expected 0, 1 or 2") }),
+        }
+    }
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Somigliana => "somigliana",
+            Method::Green => "green",
+            Method::Mvc => "mvc",
+        }
+    }
+    /// Is the method defined only strictly inside the cage?
+    pub fn inside_only(self) -> bool {
+        !matches!(self, Method::Mvc)
+    }
+}
+
+/// Storage precision of the coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Precision {
+    F32,
+    F64,
+}
+
+impl Precision {
+    /// Bytes per stored number.
+    pub fn bytes(self) -> u64 {
+        match self {
+            Precision::F32 => 4,
+            Precision::F64 => 8,
+        }
+    }
+}
+
+/// A validated cage of either dimension.
+#[derive(Debug, Clone)]
+pub enum AnyCage {
+    D2(Cage2),
+    D3(Cage3),
+}
+
+impl AnyCage {
+    /// 2 or 3.
+    pub fn dim(&self) -> usize {
+        match self {
+            AnyCage::D2(_) => 2,
+            AnyCage::D3(_) => 3,
+        }
+    }
+    /// Vertex count.
+    pub fn vertex_count(&self) -> usize {
+        match self {
+            AnyCage::D2(c) => c.len(),
+            AnyCage::D3(c) => c.len(),
+        }
+    }
+    /// Face count (2D: edge count).
+    pub fn face_count(&self) -> usize {
+        match self {
+            AnyCage::D2(c) => c.len(),
+            AnyCage::D3(c) => c.faces.len(),
+        }
+    }
+    /// Is the flat point `p` (length 2 or 3) strictly inside?
+    pub fn contains(&self, p: &[f64]) -> bool {
+        match self {
+            AnyCage::D2(c) => c.contains(DVec2::new(p[0], p[1])),
+            AnyCage::D3(c) => c.contains(DVec3::new(p[0], p[1], p[2])),
+        }
+    }
+}
+
+/// The shape of one point's row of stored coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    pub dim: usize,
+    pub method: Method,
+    pub vertices: usize,
+    pub faces: usize,
+}
+
+impl Layout {
+    /// Layout for a method on a cage.
+    pub fn new(cage: &AnyCage, method: Method) -> Layout {
+        Layout { dim: cage.dim(), method, vertices: cage.vertex_count(), faces: cage.face_count() }
+    }
+    /// Stored numbers per (point, vertex).
+    pub fn vertex_stride(&self) -> usize {
+        match (self.method, self.dim) {
+            (Method::Somigliana, 2) => somigliana2::VERTEX_STRIDE,
+            (Method::Somigliana, _) => somigliana3::VERTEX_STRIDE,
+            _ => 1,
+        }
+    }
+    /// Stored numbers per (point, face).
+    pub fn face_stride(&self) -> usize {
+        match (self.method, self.dim) {
+            (Method::Somigliana, 2) => somigliana2::FACE_STRIDE,
+            (Method::Somigliana, _) => somigliana3::FACE_STRIDE,
+            (Method::Green, _) => 1,
+            (Method::Mvc, _) => 0,
+        }
+    }
+    /// Stored numbers per point.
+    pub fn row_len(&self) -> usize {
+        self.vertex_stride() * self.vertices + self.face_stride() * self.faces
+    }
+    /// Bytes needed for `points` points.
+    pub fn estimate_bytes(&self, points: usize, precision: Precision) -> u64 {
+        points as u64 * self.row_len() as u64 * precision.bytes()
+    }
+}
+
+/// Stored numbers of a shard of points.
+#[derive(Debug, Clone)]
+pub enum Data {
+    F32(Vec<f32>),
+    F64(Vec<f64>),
+}
+
+/// Coordinates of a contiguous range of points.
+#[derive(Debug, Clone)]
+pub struct Coordinates {
+    pub layout: Layout,
+    /// Index of the first point in the caller's point array.
+    pub start: usize,
+    /// Number of points.
+    pub count: usize,
+    pub data: Data,
+}
+
+impl Coordinates {
+    /// Stored bytes.
+    pub fn bytes(&self) -> u64 {
+        match &self.data {
+            Data::F32(v) => 4 * v.len() as u64,
+            Data::F64(v) => 8 * v.len() as u64,
+        }
+    }
+
+    /// The stored row of point `i` (0-based within this shard), as f64.
+    pub fn row(&self, i: usize) -> Vec<f64> {
+        let n = self.layout.row_len();
+        match &self.data {
+            Data::F32(v) => v[i * n..(i + 1) * n].iter().map(|x| *x as f64).collect(),
+            Data::F64(v) => v[i * n..(i + 1) * n].to_vec(),
+        }
+    }
+
+    /// The largest partition-of-unity error over the points: `max |Σ_i T_i(x) − I|` (entry-wise)
+    /// for Somigliana coordinates at Poisson ratio `nu`, `max |Σ_i φ_i(x) − 1|` for Green and MVC.
+    pub fn partition_of_unity_error(&self, nu: f64) -> f64 {
+        let l = self.layout;
+        let (c1, c2) = traction_factors(l.dim, nu);
+        let vs = l.vertex_stride();
+        let mut worst: f64 = 0.0;
+        for p in 0..self.count {
+            let row = self.row(p);
+            let mut acc = [0.0f64; 9];
+            for i in 0..l.vertices {
+                for (k, a) in acc.iter_mut().enumerate().take(vs) {
+                    *a += row[i * vs + k];
+                }
+            }
+            let err = match (l.method, l.dim) {
+                (Method::Somigliana, 2) => {
+                    // [Qxx, Qyy, Qxy, w]: Σ T = c1 (q I + W) + c2 Q.
+                    let q = acc[0] + acc[1];
+                    let t = [c1 * q + c2 * acc[0] - 1.0, c1 * q + c2 * acc[1] - 1.0, c2 * acc[2] + c1 * acc[3], c2 * acc[2] - c1 * acc[3]];
+                    t.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+                }
+                (Method::Somigliana, _) => {
+                    // [Qxx, Qyy, Qzz, Qxy, Qxz, Qyz, wx, wy, wz]; W v = w × v.
+                    let q = acc[0] + acc[1] + acc[2];
+                    let (w, qs) = ([acc[6], acc[7], acc[8]], [acc[3], acc[4], acc[5]]);
+                    let mut m: f64 = 0.0;
+                    for d in 0..3 {
+                        m = m.max((c1 * q + c2 * acc[d] - 1.0).abs());
+                    }
+                    // Off-diagonals (a, b) = (0,1), (0,2), (1,2): c2 Q_ab ∓ c1 w_c.
+                    let pairs = [(0usize, 2usize), (1, 1), (2, 0)];
+                    for (p, &(qi, wi)) in pairs.iter().enumerate() {
+                        let sign = if p == 1 { -1.0 } else { 1.0 };
+                        m = m.max((c2 * qs[qi] + sign * c1 * w[wi]).abs());
+                        m = m.max((c2 * qs[qi] - sign * c1 * w[wi]).abs());
+                    }
+                    m
+                }
+                _ => (acc[0] - 1.0).abs(),
+            };
+            worst = worst.max(err);
+        }
+        worst
+    }
+
+    /// Writes the deformed points (`dim` numbers each) for `frame` into `out`.
+    pub fn apply_f64(&self, frame: &Frame, out: &mut [f64]) {
+        self.apply_generic(frame, out)
+    }
+
+    /// Same as [`Coordinates::apply_f64`], writing f32.
+    pub fn apply_f32(&self, frame: &Frame, out: &mut [f32]) {
+        self.apply_generic(frame, out)
+    }
+
+    fn apply_generic<O: OutScalar>(&self, frame: &Frame, out: &mut [O]) {
+        let d = self.layout.dim;
+        assert_eq!(out.len(), d * self.count, "output buffer length");
+        assert_eq!(frame.row_len, self.layout.row_len(), "frame built for another layout");
+        let n = self.layout.row_len();
+        match &self.data {
+            Data::F32(v) => apply_rows(v, &frame.coef32, n, frame, out),
+            Data::F64(v) => apply_rows(v, &frame.coef, n, frame, out),
+        }
+    }
+}
+
+/// Output element type of [`Coordinates::apply_f64`] / [`Coordinates::apply_f32`].
+pub trait OutScalar: Copy {
+    fn from_f64(x: f64) -> Self;
+}
+impl OutScalar for f32 {
+    fn from_f64(x: f64) -> Self {
+        x as f32
+    }
+}
+impl OutScalar for f64 {
+    fn from_f64(x: f64) -> Self {
+        x
+    }
+}
+
+/// Storage element type.
+pub trait StoreScalar: Copy + Default + std::ops::Mul<Output = Self> + std::ops::Add<Output = Self> {
+    fn to_f64(self) -> f64;
+}
+impl StoreScalar for f32 {
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+}
+impl StoreScalar for f64 {
+    fn to_f64(self) -> f64 {
+        self
+    }
+}
+
+#[inline(always)]
+fn dot_rows<S: StoreScalar, const W: usize>(row: &[S], coef: &[S]) -> [S; W] {
+    let mut acc = [S::default(); W];
+    for (j, s) in row.iter().enumerate() {
+        let c = &coef[j * W..j * W + W];
+        for w in 0..W {
+            acc[w] = acc[w] + *s * c[w];
+        }
+    }
+    acc
+}
+
+fn finish_point<O: OutScalar>(acc: &[f64], frame: &Frame, out: &mut [O]) {
+    let d = frame.dim;
+    let mut x = [0.0f64; 3];
+    if frame.solve {
+        if d == 2 {
+            let m = DMat2::from_cols_slice(&acc[2..6]);
+            let rhs = DVec2::new(acc[0], acc[1]);
+            let det = m.determinant();
+            let p = if det.abs() > 1e-12 { m.inverse() * rhs } else { rhs };
+            x[0] = p.x;
+            x[1] = p.y;
+        } else {
+            let m = DMat3::from_cols_slice(&acc[3..12]);
+            let rhs = DVec3::new(acc[0], acc[1], acc[2]);
+            let det = m.determinant();
+            let p = if det.abs() > 1e-12 { m.inverse() * rhs } else { rhs };
+            x = p.to_array();
+        }
+    } else {
+        x[..d].copy_from_slice(&acc[..d]);
+    }
+    for k in 0..d {
+        out[k] = O::from_f64(x[k] + frame.center[k]);
+    }
+}
+
+fn apply_rows<S: StoreScalar, O: OutScalar>(data: &[S], coef: &[S], n: usize, frame: &Frame, out: &mut [O]) {
+    let d = frame.dim;
+    let count = out.len() / d;
+    let mut acc64 = [0.0f64; 12];
+    for i in 0..count {
+        let row = &data[i * n..(i + 1) * n];
+        match frame.width {
+            2 => {
+                let a = dot_rows::<S, 2>(row, coef);
+                for (k, v) in a.iter().enumerate() {
+                    acc64[k] = v.to_f64();
+                }
+            }
+            3 => {
+                let a = dot_rows::<S, 3>(row, coef);
+                for (k, v) in a.iter().enumerate() {
+                    acc64[k] = v.to_f64();
+                }
+            }
+            6 => {
+                let a = dot_rows::<S, 6>(row, coef);
+                for (k, v) in a.iter().enumerate() {
+                    acc64[k] = v.to_f64();
+                }
+            }
+            12 => {
+                let a = dot_rows::<S, 12>(row, coef);
+                for (k, v) in a.iter().enumerate() {
+                    acc64[k] = v.to_f64();
+                }
+            }
+            w => unreachable!("frame width {w}"),
+        }
+        finish_point(&acc64[..frame.width], frame, &mut out[i * d..(i + 1) * d]);
+    }
+}
+
+/// Per-frame coefficients: everything a deformed cage determines before touching a point.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    pub dim: usize,
+    /// Columns: `dim` (no per-point solve) or `dim + dim²` (rhs, then `M` column-major).
+    pub width: usize,
+    pub solve: bool,
+    pub row_len: usize,
+    /// `row_len × width`, row-major, f64.
+    pub coef: Vec<f64>,
+    /// The same in f32 (used with f32 storage).
+    pub coef32: Vec<f32>,
+    /// Added to every output point (the deformed cage's centroid).
+    pub center: [f64; 3],
+}
+
+impl Frame {
+    fn new(dim: usize, solve: bool, row_len: usize, center: [f64; 3]) -> Frame {
+        let width = if solve { dim + dim * dim } else { dim };
+        Frame { dim, width, solve, row_len, coef: vec![0.0; row_len * width], coef32: Vec::new(), center }
+    }
+
+    fn done(mut self) -> Frame {
+        self.coef32 = self.coef.iter().map(|x| *x as f32).collect();
+        self
+    }
+
+    fn set(&mut self, row: usize, vals: &[f64]) {
+        let w = self.width;
+        self.coef[row * w..row * w + vals.len()].copy_from_slice(vals);
+    }
+
+    /// Mean value coordinates: `x̃ = Σ φ_i ṽ_i`. `def` is flat (`dim` per vertex).
+    pub fn mvc(dim: usize, def: &[f64]) -> Frame {
+        let nv = def.len() / dim;
+        let c = centroid(dim, def);
+        let mut f = Frame::new(dim, false, nv, c);
+        for i in 0..nv {
+            let u: Vec<f64> = (0..dim).map(|k| def[i * dim + k] - c[k]).collect();
+            f.set(i, &u);
+        }
+        f.done()
+    }
+
+    /// 2D Green coordinates: `x̃ = Σ φ_i ṽ_i + Σ ψ_k s_k ñ_k`, `s_k = L_k/L⁰_k`.
+    pub fn green2(cage: &Cage2, def: &[DVec2]) -> Frame {
+        let nv = cage.len();
+        let c = centroid2(def);
+        let mut f = Frame::new(2, false, 2 * nv, [c.x, c.y, 0.0]);
+        for (i, v) in def.iter().enumerate() {
+            let u = *v - c;
+            f.set(i, &[u.x, u.y]);
+        }
+        let (l0, l1, n1) = (cage.lengths_of(&cage.verts), cage.lengths_of(def), cage.normals_of(def));
+        for k in 0..nv {
+            let g = n1[k] * (l1[k] / l0[k]);
+            f.set(nv + k, &[g.x, g.y]);
+        }
+        f.done()
+    }
+
+    /// 3D Green coordinates: `x̃ = Σ φ_i ṽ_i + Σ ψ_k s_k ñ_k`, `s_k = ‖F_k‖/√2`.
+    pub fn green3(cage: &Cage3, def: &[DVec3]) -> Frame {
+        let nv = cage.len();
+        let c = centroid3(def);
+        let mut f = Frame::new(3, false, nv + cage.faces.len(), c.to_array());
+        for (i, v) in def.iter().enumerate() {
+            f.set(i, &(*v - c).to_array());
+        }
+        let n1 = cage.normals_of(def);
+        for (k, t) in cage.faces.iter().enumerate() {
+            let rest = [cage.verts[t[0]], cage.verts[t[1]], cage.verts[t[2]]];
+            let (frob2, _) = face_gradient(rest, [def[t[0]], def[t[1]], def[t[2]]]);
+            f.set(nv + k, &(n1[k] * (frob2 / 2.0).sqrt()).to_array());
+        }
+        f.done()
+    }
+
+    /// 2D Somigliana coefficients for a pose (spec §4, step 7). `solve` adds `M(x)`; it is
+    /// needed only when the vertex rotations differ (β > 0).
+    pub fn somigliana2(cage: &Cage2, def: &[DVec2], pose: &Pose2, nu: f64, solve: bool) -> Frame {
+        let nv = cage.len();
+        let (c1, c2) = traction_factors(2, nu);
+        let c = centroid2(def);
+        let vs = somigliana2::VERTEX_STRIDE;
+        let mut f = Frame::new(2, solve, (vs + somigliana2::FACE_STRIDE) * nv, [c.x, c.y, 0.0]);
+        for i in 0..nv {
+            let r = DMat2::from_angle(pose.vertex_angle[i]);
+            let (cx, cy) = (r.x_axis, r.y_axis);
+            let u = def[i] - c;
+            let z = r.transpose() * u;
+            let ju = DVec2::new(-u.y, u.x);
+            let rows = [u * c1 + cx * (c2 * z.x), u * c1 + cy * (c2 * z.y), (cx * z.y + cy * z.x) * c2, ju * c1];
+            // M contributions (column-major 2×2).
+            let outer = |a: DVec2, b: DVec2| [a.x * b.x, a.y * b.x, a.x * b.y, a.y * b.y];
+            let (oxx, oyy, oxy, oyx) = (outer(cx, cx), outer(cy, cy), outer(cx, cy), outer(cy, cx));
+            let ms: [[f64; 4]; 4] = [
+                [c1 + c2 * oxx[0], c2 * oxx[1], c2 * oxx[2], c1 + c2 * oxx[3]],
+                [c1 + c2 * oyy[0], c2 * oyy[1], c2 * oyy[2], c1 + c2 * oyy[3]],
+                [c2 * (oxy[0] + oyx[0]), c2 * (oxy[1] + oyx[1]), c2 * (oxy[2] + oyx[2]), c2 * (oxy[3] + oyx[3])],
+                [0.0, c1, -c1, 0.0],
+            ];
+            for j in 0..vs {
+                let row = vs * i + j;
+                if solve {
+                    let m = ms[j];
+                    f.set(row, &[rows[j].x, rows[j].y, m[0], m[1], m[2], m[3]]);
+                } else {
+                    f.set(row, &[rows[j].x, rows[j].y]);
+                }
+            }
+        }
+        let kappa = 1.0 / (8.0 * PI * (1.0 - nu));
+        let base = vs * nv;
+        for k in 0..nv {
+            let m = pose.balanced[k];
+            let r = DMat2::from_angle(pose.edge_angle[k]);
+            let l = pose.direction[k] * (-kappa * (3.0 - 4.0 * nu) * m);
+            let gx = r.x_axis * (kappa * m);
+            let gy = r.y_axis * (kappa * m);
+            let fs = somigliana2::FACE_STRIDE;
+            f.set(base + fs * k, &[l.x, l.y]);
+            f.set(base + fs * k + 1, &[gx.x, gx.y]);
+            f.set(base + fs * k + 2, &[gy.x, gy.y]);
+        }
+        f.done()
+    }
+
+    /// 3D Somigliana coefficients for a pose (spec §4, step 7).
+    pub fn somigliana3(cage: &Cage3, def: &[DVec3], pose: &Pose3, nu: f64, solve: bool) -> Frame {
+        let nv = cage.len();
+        let nf = cage.faces.len();
+        let (c1, c2) = traction_factors(3, nu);
+        let c = centroid3(def);
+        let vs = somigliana3::VERTEX_STRIDE;
+        let fs = somigliana3::FACE_STRIDE;
+        let mut f = Frame::new(3, solve, vs * nv + fs * nf, c.to_array());
+        for i in 0..nv {
+            let r = DMat3::from_quat(pose.vertex_rotation[i]);
+            let cols = [r.x_axis, r.y_axis, r.z_axis];
+            let u = def[i] - c;
+            let z = r.transpose() * u;
+            let za = z.to_array();
+            // Order of the stored numbers: Qxx Qyy Qzz Qxy Qxz Qyz wx wy wz.
+            let pairs = [(0usize, 1usize), (0, 2), (1, 2)];
+            let mut rhs = [DVec3::ZERO; 9];
+            let mut mm = [DMat3::ZERO; 9];
+            for a in 0..3 {
+                rhs[a] = u * c1 + cols[a] * (c2 * za[a]);
+                mm[a] = DMat3::IDENTITY * c1 + outer3(cols[a], cols[a]) * c2;
+            }
+            for (p, &(a, b)) in pairs.iter().enumerate() {
+                rhs[3 + p] = (cols[a] * za[b] + cols[b] * za[a]) * c2;
+                mm[3 + p] = (outer3(cols[a], cols[b]) + outer3(cols[b], cols[a])) * c2;
+            }
+            for a in 0..3 {
+                rhs[6 + a] = cols[a].cross(u) * c1;
+                mm[6 + a] = skew3(cols[a]) * c1;
+            }
+            for j in 0..vs {
+                let row = vs * i + j;
+                if solve {
+                    let mut vals = [0.0; 12];
+                    vals[..3].copy_from_slice(&rhs[j].to_array());
+                    vals[3..].copy_from_slice(&mm[j].to_cols_array());
+                    f.set(row, &vals);
+                } else {
+                    f.set(row, &rhs[j].to_array());
+                }
+            }
+        }
+        let kappa = 1.0 / (16.0 * PI * (1.0 - nu));
+        let base = vs * nv;
+        for k in 0..nf {
+            let m = pose.balanced[k];
+            let r = DMat3::from_quat(pose.face_rotation[k]);
+            f.set(base + fs * k, &(pose.direction[k] * (kappa * (3.0 - 4.0 * nu) * m)).to_array());
+            f.set(base + fs * k + 1, &(r.x_axis * (kappa * m)).to_array());
+            f.set(base + fs * k + 2, &(r.y_axis * (kappa * m)).to_array());
+            f.set(base + fs * k + 3, &(r.z_axis * (kappa * m)).to_array());
+        }
+        f.done()
+    }
+}
+
+fn outer3(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+/// The matrix of `v ↦ c × v`.
+fn skew3(c: DVec3) -> DMat3 {
+    DMat3::from_cols(DVec3::new(0.0, c.z, -c.y), DVec3::new(-c.z, 0.0, c.x), DVec3::new(c.y, -c.x, 0.0))
+}
+
+fn centroid(dim: usize, v: &[f64]) -> [f64; 3] {
+    let n = (v.len() / dim) as f64;
+    let mut c = [0.0; 3];
+    for p in v.chunks_exact(dim) {
+        for k in 0..dim {
+            c[k] += p[k] / n;
+        }
+    }
+    c
+}
+
+fn centroid2(v: &[DVec2]) -> DVec2 {
+    v.iter().copied().sum::<DVec2>() / v.len() as f64
+}
+
+fn centroid3(v: &[DVec3]) -> DVec3 {
+    v.iter().copied().sum::<DVec3>() / v.len() as f64
+}
+
+/// Options of a precompute.
+#[derive(Debug, Clone, Copy)]
+pub struct PrecomputeOptions {
+    pub precision: Precision,
+    /// Refuse to allocate more than this many bytes of coordinates.
+    pub memory_limit: u64,
+}
+
+impl Default for PrecomputeOptions {
+    fn default() -> Self {
+        PrecomputeOptions { precision: Precision::F32, memory_limit: 1_500_000_000 }
+    }
+}
+
+/// An incremental precompute over a contiguous range of points: call [`Precompute::step`]
+/// until it returns 0, reporting progress or cancelling in between, then
+/// [`Precompute::finish`].
+#[derive(Debug)]
+pub struct Precompute {
+    cage: AnyCage,
+    coords: Coordinates,
+    points: Vec<f64>,
+    done: usize,
+    scratch_v: Vec<f64>,
+    scratch_f: Vec<f64>,
+}
+
+/// Checks a flat point array: length multiple of `dim`, finite, and (for methods defined
+/// only inside) strictly inside the cage. Point indices in messages are `offset + i`.
+pub fn check_points(cage: &AnyCage, method: Method, points: &[f64], offset: usize) -> Result<(), Error> {
+    let d = cage.dim();
+    if points.len() % d != 0 {
+        return Err(Error::BadPoints {
+            message: format!("point array has length {}, which is not a multiple of {d}", points.len()),
+        });
+    }
+    if let Some(i) = points.chunks_exact(d).position(|p| p.iter().any(|x| !x.is_finite())) {
+        return Err(Error::BadPoints { message: format!("point {} has a non-finite coordinate", offset + i) });
+    }
+    if method.inside_only() {
+        let total = points.len() / d;
+        let mut first = Vec::new();
+        let mut count = 0;
+        for (i, p) in points.chunks_exact(d).enumerate() {
+            if !cage.contains(p) {
+                count += 1;
+                if first.len() < 10 {
+                    first.push(offset + i);
+                }
+            }
+        }
+        if count > 0 {
+            return Err(Error::PointsOutside { count, total, first });
+        }
+    }
+    Ok(())
+}
+
+impl Precompute {
+    /// Validates the points of `range` (indices into `points`, in points not numbers),
+    /// checks the memory estimate against the limit, and allocates the storage.
+    pub fn new(
+        cage: &AnyCage,
+        method: Method,
+        points: &[f64],
+        range: Range<usize>,
+        options: PrecomputeOptions,
+    ) -> Result<Precompute, Error> {
+        let d = cage.dim();
+        if points.len() % d != 0 {
+            return Err(Error::BadPoints {
+                message: format!("point array has length {}, which is not a multiple of {d}", points.len()),
+            });
+        }
+        let n_all = points.len() / d;
+        if range.start > range.end || range.end > n_all {
+            return Err(Error::BadArgument {
+                message: format!("point range {}..{} is not within the {n_all} points", range.start, range.end),
+            });
+        }
+        let layout = Layout::new(cage, method);
+        let count = range.end - range.start;
+        let estimate = layout.estimate_bytes(count, options.precision);
+        if estimate > options.memory_limit {
+            return Err(Error::MemoryLimit { estimate, limit: options.memory_limit });
+        }
+        let pts = points[range.start * d..range.end * d].to_vec();
+        check_points(cage, method, &pts, range.start)?;
+        let len = count * layout.row_len();
+        let mut data = match options.precision {
+            Precision::F32 => Data::F32(Vec::new()),
+            Precision::F64 => Data::F64(Vec::new()),
+        };
+        let reserve_failed = match &mut data {
+            Data::F32(v) => v.try_reserve_exact(len).is_err(),
+            Data::F64(v) => v.try_reserve_exact(len).is_err(),
+        };
+        if reserve_failed {
+            return Err(Error::MemoryLimit { estimate, limit: options.memory_limit.min(estimate.saturating_sub(1)) });
+        }
+        match &mut data {
+            Data::F32(v) => v.resize(len, 0.0),
+            Data::F64(v) => v.resize(len, 0.0),
+        }
+        let vlen = layout.vertex_stride() * layout.vertices;
+        let flen = layout.face_stride() * layout.faces;
+        Ok(Precompute {
+            cage: cage.clone(),
+            coords: Coordinates { layout, start: range.start, count, data },
+            points: pts,
+            done: 0,
+            scratch_v: vec![0.0; vlen],
+            scratch_f: vec![0.0; flen],
+        })
+    }
+
+    /// Points computed so far and in all.
+    pub fn progress(&self) -> (usize, usize) {
+        (self.done, self.coords.count)
+    }
+
+    /// Computes up to `max_points` more points; returns how many remain.
+    pub fn step(&mut self, max_points: usize) -> usize {
+        let d = self.cage.dim();
+        let n = self.coords.layout.row_len();
+        let end = (self.done + max_points).min(self.coords.count);
+        for i in self.done..end {
+            let p = &self.points[i * d..(i + 1) * d];
+            let (v, f) = (&mut self.scratch_v, &mut self.scratch_f);
+            match (&self.cage, self.coords.layout.method) {
+                (AnyCage::D2(c), Method::Somigliana) => somigliana2::somigliana2_point(c, DVec2::new(p[0], p[1]), v, f),
+                (AnyCage::D2(c), Method::Green) => green2::green2_point(c, DVec2::new(p[0], p[1]), v, f),
+                (AnyCage::D2(c), Method::Mvc) => mvc2::mvc2_point(&c.verts, DVec2::new(p[0], p[1]), v),
+                (AnyCage::D3(c), Method::Somigliana) => {
+                    somigliana3::somigliana3_point(&c.verts, &c.faces, DVec3::new(p[0], p[1], p[2]), v, f)
+                }
+                (AnyCage::D3(c), Method::Green) => {
+                    green3::green3_point(&c.verts, &c.faces, DVec3::new(p[0], p[1], p[2]), v, f)
+                }
+                (AnyCage::D3(c), Method::Mvc) => mvc3::mvc3_point(&c.verts, &c.faces, DVec3::new(p[0], p[1], p[2]), v),
+            }
+            let vl = v.len();
+            match &mut self.coords.data {
+                Data::F32(out) => {
+                    let row = &mut out[i * n..(i + 1) * n];
+                    for (o, x) in row[..vl].iter_mut().zip(v.iter()) {
+                        *o = *x as f32;
+                    }
+                    for (o, x) in row[vl..].iter_mut().zip(f.iter()) {
+                        *o = *x as f32;
+                    }
+                }
+                Data::F64(out) => {
+                    let row = &mut out[i * n..(i + 1) * n];
+                    row[..vl].copy_from_slice(v);
+                    row[vl..].copy_from_slice(f);
+                }
+            }
+        }
+        self.done = end;
+        self.coords.count - self.done
+    }
+
+    /// The finished coordinates (panics if called before every point was computed).
+    pub fn finish(self) -> Coordinates {
+        assert_eq!(self.done, self.coords.count, "Precompute::finish before the last step");
+        self.coords
+    }
+}
+
+/// Computes the coordinates of `range` in one go, calling `progress(done, total)` every
+/// `chunk` points; `progress` returning `false` cancels with [`Error::Cancelled`].
+pub fn precompute(
+    cage: &AnyCage,
+    method: Method,
+    points: &[f64],
+    range: Range<usize>,
+    options: PrecomputeOptions,
+    progress: Option<&mut dyn FnMut(usize, usize) -> bool>,
+) -> Result<Coordinates, Error> {
+    let mut job = Precompute::new(cage, method, points, range, options)?;
+    let chunk = 256;
+    match progress {
+        None => {
+            job.step(usize::MAX);
+        }
+        Some(cb) => loop {
+            let left = job.step(chunk);
+            let (done, total) = job.progress();
+            if !cb(done, total) && left > 0 {
+                return Err(Error::Cancelled);
+            }
+            if left == 0 {
+                break;
+            }
+        },
+    }
+    Ok(job.finish())
+}

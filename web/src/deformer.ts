@@ -1,0 +1,248 @@
+import { RawCoordinates, RawFrame, RawPrecompute } from '../pkg/somigliana_core.js';
+import { Cage } from './cage.js';
+import { SomiglianaError, guard } from './errors.js';
+
+/** The deformer: Somigliana (Chen et al. 2023), Green (Lipman et al. 2008) or mean value coordinates. */
+export type Method = 'somigliana' | 'green' | 'mvc';
+/** Bulging mode of the Somigliana deformation (spec §4, step 4). */
+export type Bulging = 'none' | 'solid-angle' | 'swept-volume';
+
+/** Somigliana parameters; Green and MVC ignore them. */
+export interface DeformParams {
+  /** Poisson ratio ν in [0, 0.5). @default 0.3 */
+  nu?: number;
+  /** 0 = one global rotation, 1 = fully local rotations. @default 0 */
+  blend?: number;
+  /** @default 'swept-volume' */
+  bulging?: Bulging;
+  /** Bulging strength σ ≥ 0 (0 = none whatever the mode). @default 0 */
+  sigma?: number;
+}
+
+/** The spec's defaults (the plain global variant). */
+export const DEFAULT_PARAMS: Readonly<Required<DeformParams>> = Object.freeze({
+  nu: 0.3,
+  blend: 0,
+  bulging: 'swept-volume',
+  sigma: 0,
+});
+
+const METHOD_CODE: Record<Method, number> = { somigliana: 0, green: 1, mvc: 2 };
+const BULGING_CODE: Record<Bulging, number> = { none: 0, 'solid-angle': 1, 'swept-volume': 2 };
+
+/** Options of a precompute. */
+export interface PrecomputeOptions {
+  /** @default 'somigliana' */
+  method?: Method;
+  /** Storage of the coordinates (computed in f64 either way). @default 'f32' */
+  precision?: 'f32' | 'f64';
+  /** Refuse to store more than this many bytes. @default 1.5e9 */
+  memoryLimit?: number;
+  /** Compute only points `[start, end)` (a shard); point indices in errors stay global. */
+  range?: [number, number];
+  /** Called with (done, total) points as the precompute advances (`compute` only). */
+  onProgress?: (done: number, total: number) => void;
+  /** Aborting it cancels the precompute (`compute` only) with a `SomiglianaError` of code `cancelled`. */
+  signal?: AbortSignal;
+  /** Points per step between progress reports. @default 512 */
+  chunk?: number;
+}
+
+function methodCode(m: Method | undefined, component: string): number {
+  const code = METHOD_CODE[m ?? 'somigliana'];
+  if (code === undefined) throw new SomiglianaError('bad-argument', `${component}: unknown method '${m}'; expected somigliana, green or mvc`);
+  return code;
+}
+
+function bulgingCode(b: Bulging, component: string): number {
+  const code = BULGING_CODE[b];
+  if (code === undefined) {
+    throw new SomiglianaError('bad-argument', `${component}: unknown bulging mode '${b}'; expected none, solid-angle or swept-volume`);
+  }
+  return code;
+}
+
+function startJob(cage: Cage, points: ArrayLike<number>, o: PrecomputeOptions, component: string): RawPrecompute {
+  const raw = cage.live(component);
+  const p = Float64Array.from(points);
+  const n = Math.floor(p.length / cage.dim);
+  const [start, end] = o.range ?? [0, n];
+  const precision = (o.precision ?? 'f32') === 'f64' ? 8 : 4;
+  if (o.precision !== undefined && o.precision !== 'f32' && o.precision !== 'f64') {
+    throw new SomiglianaError('bad-argument', `${component}: precision must be 'f32' or 'f64', not '${o.precision}'`);
+  }
+  if (!Number.isInteger(start) || !Number.isInteger(end) || start < 0 || end < start || end > n) {
+    throw new SomiglianaError('bad-argument', `${component}: range [${start}, ${end}) is not within the ${n} points`);
+  }
+  const m = methodCode(o.method, component);
+  return guard(component, () => new RawPrecompute(raw, m, p, start, end, precision, o.memoryLimit ?? 1.5e9));
+}
+
+/**
+ * Per-frame coefficients for one deformed cage; build once with `CageDeformer.frame` and
+ * apply to several deformers of the same cage and method (e.g. shards). Call `dispose()`.
+ */
+export class DeformFrame {
+  /** @internal */
+  raw: RawFrame | null;
+  /** @internal */
+  constructor(raw: RawFrame) {
+    this.raw = raw;
+  }
+  dispose(): void {
+    this.raw?.free();
+    this.raw = null;
+  }
+  [Symbol.dispose](): void {
+    this.dispose();
+  }
+}
+
+/**
+ * Coordinates of a set of points with respect to a cage, and the deformation of those
+ * points when the cage moves. Owns wasm memory (the stored coordinates): call `dispose()`.
+ *
+ * ```ts
+ * await init();
+ * using cage = Cage.polygon([0, 0, 1, 0, 1, 1, 0, 1]);
+ * using d = CageDeformer.create(cage, points, { method: 'somigliana' });
+ * const moved = d.deform(deformedCage, { nu: 0.3, blend: 0.5 });
+ * ```
+ */
+export class CageDeformer {
+  readonly method: Method;
+  readonly dim: 2 | 3;
+  /** The cage's vertex count (a deformed cage must have it). */
+  readonly cageVertices: number;
+  private raw: RawCoordinates | null;
+
+  private constructor(raw: RawCoordinates, method: Method, cage: Cage) {
+    this.raw = raw;
+    this.method = method;
+    this.dim = cage.dim;
+    this.cageVertices = cage.vertexCount;
+  }
+
+  /** Computes the coordinates of `points` (flat, `dim` per point) at once, synchronously. */
+  static create(cage: Cage, points: ArrayLike<number>, options: PrecomputeOptions = {}): CageDeformer {
+    const C = 'CageDeformer.create';
+    const job = startJob(cage, points, options, C);
+    try {
+      guard(C, () => job.step(0xffffffff));
+      return new CageDeformer(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
+    } finally {
+      job.free();
+    }
+  }
+
+  /**
+   * Computes the coordinates in chunks, yielding to the event loop in between so that the
+   * page stays responsive, reporting progress and honouring `signal`.
+   */
+  static async compute(cage: Cage, points: ArrayLike<number>, options: PrecomputeOptions = {}): Promise<CageDeformer> {
+    const C = 'CageDeformer.compute';
+    const job = startJob(cage, points, options, C);
+    const chunk = Math.max(1, options.chunk ?? 512);
+    try {
+      for (;;) {
+        if (options.signal?.aborted) throw new SomiglianaError('cancelled', `${C}: computation cancelled`);
+        const left = guard(C, () => job.step(chunk));
+        options.onProgress?.(job.done, job.total);
+        if (left === 0) break;
+        await new Promise((r) => setTimeout(r, 0));
+      }
+      return new CageDeformer(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
+    } finally {
+      job.free();
+    }
+  }
+
+  private live(component: string): RawCoordinates {
+    if (!this.raw) throw new Error(`${component}: this CageDeformer was disposed`);
+    return this.raw;
+  }
+
+  /** Number of points. */
+  get count(): number {
+    return this.live('CageDeformer.count').count;
+  }
+  /** Index of the first point (for shards). */
+  get start(): number {
+    return this.live('CageDeformer.start').start;
+  }
+  /** Bytes of stored coordinates. */
+  get bytes(): number {
+    return this.live('CageDeformer.bytes').bytes;
+  }
+  /** Stored numbers per point. */
+  get rowLength(): number {
+    return this.live('CageDeformer.rowLength').rowLength;
+  }
+
+  /** The per-frame coefficients for a deformed cage (flat, rest vertex order). Dispose it. */
+  frame(deformedCage: ArrayLike<number>, params: DeformParams = {}): DeformFrame {
+    const C = 'CageDeformer.frame';
+    const raw = this.live(C);
+    const p = { ...DEFAULT_PARAMS, ...params };
+    const b = bulgingCode(p.bulging, C);
+    return new DeformFrame(guard(C, () => raw.frame(Float64Array.from(deformedCage), p.nu, p.blend, b, p.sigma)));
+  }
+
+  /** Deformed points (flat, `dim` per point) for a deformed cage, written into `out` if given. */
+  deform(deformedCage: ArrayLike<number> | DeformFrame, params: DeformParams = {}, out?: Float32Array): Float32Array {
+    const C = 'CageDeformer.deform';
+    const raw = this.live(C);
+    const result = out ?? new Float32Array(this.count * this.dim);
+    this.withFrame(deformedCage, params, (f) => guard(C, () => raw.apply(f, result)));
+    return result;
+  }
+
+  /** Same as `deform`, in f64 (full precision with `precision: 'f64'` storage). */
+  deformF64(deformedCage: ArrayLike<number> | DeformFrame, params: DeformParams = {}, out?: Float64Array): Float64Array {
+    const C = 'CageDeformer.deformF64';
+    const raw = this.live(C);
+    const result = out ?? new Float64Array(this.count * this.dim);
+    this.withFrame(deformedCage, params, (f) => guard(C, () => raw.applyF64(f, result)));
+    return result;
+  }
+
+  private withFrame(cage: ArrayLike<number> | DeformFrame, params: DeformParams, f: (frame: RawFrame) => void): void {
+    if (cage instanceof DeformFrame) {
+      if (!cage.raw) throw new Error('CageDeformer.deform: the DeformFrame was disposed');
+      f(cage.raw);
+      return;
+    }
+    const frame = this.frame(cage, params);
+    try {
+      f(frame.raw!);
+    } finally {
+      frame.dispose();
+    }
+  }
+
+  /** The stored (ν-free) coordinates of point `i` of this shard; layout in the crate's `store` docs. */
+  row(i: number): Float64Array {
+    const C = 'CageDeformer.row';
+    const raw = this.live(C);
+    const out = new Float64Array(raw.rowLength);
+    guard(C, () => raw.readRow(i, out));
+    return out;
+  }
+
+  /** Largest partition-of-unity error over the points (`|Σ T_i − I|` for Somigliana at `nu`, `|Σ φ_i − 1|` otherwise). */
+  partitionOfUnityError(nu = DEFAULT_PARAMS.nu): number {
+    const C = 'CageDeformer.partitionOfUnityError';
+    const raw = this.live(C);
+    return guard(C, () => raw.partitionOfUnityError(nu));
+  }
+
+  /** Frees the stored coordinates. Safe to call twice. */
+  dispose(): void {
+    this.raw?.free();
+    this.raw = null;
+  }
+
+  [Symbol.dispose](): void {
+    this.dispose();
+  }
+}

@@ -1,0 +1,126 @@
+/**
+ * Wavefront OBJ reading and writing, as the CLI and the demos need it.
+ *
+ * Reads `v` records (x y z, optional w ignored), `f` records (polygons; 1-based or negative
+ * indices; `v`, `v/vt`, `v//vn`, `v/vt/vn` forms) and `l` records (polylines). Everything
+ * else is kept verbatim so that `writeObj` can put moved vertices back into the same file.
+ */
+
+/** A malformed OBJ file; the message names the file and the line. */
+export class ObjError extends Error {
+  readonly code = 'bad-obj';
+  readonly file: string;
+  readonly line: number;
+  constructor(file: string, line: number, message: string) {
+    super(`${file}:${line}: ${message}`);
+    this.name = 'ObjError';
+    this.file = file;
+    this.line = line;
+  }
+}
+
+export interface ObjData {
+  /** Vertex positions, xyz per vertex, in file order. */
+  positions: Float64Array;
+  /** Polygons (0-based vertex indices), in file order. */
+  faces: number[][];
+  /** Polylines (0-based vertex indices), in file order. */
+  lines: number[][];
+  /** 2 when every vertex has z = 0, else 3. */
+  dim: 2 | 3;
+  /** The file's text lines, for writing back with moved vertices. */
+  text: string[];
+}
+
+function parseIndex(tok: string, count: number, file: string, line: number): number {
+  const head = tok.split('/')[0];
+  if (!/^[-+]?\d+$/.test(head)) throw new ObjError(file, line, `bad vertex index '${tok}'`);
+  const i = parseInt(head, 10);
+  if (i === 0) throw new ObjError(file, line, `vertex index 0 is not valid (OBJ indices start at 1)`);
+  const idx = i > 0 ? i - 1 : count + i;
+  if (idx < 0 || idx >= count) {
+    throw new ObjError(file, line, `vertex index ${i} refers to a vertex not defined before this line (${count} so far)`);
+  }
+  return idx;
+}
+
+/** Parses OBJ text. `file` is used in error messages. */
+export function parseObj(source: string, file = '<obj>'): ObjData {
+  const text = source.split(/\r?\n/);
+  const pos: number[] = [];
+  const faces: number[][] = [];
+  const lines: number[][] = [];
+  for (let n = 0; n < text.length; n++) {
+    const lineNo = n + 1;
+    const raw = text[n].replace(/#.*/, '').trim();
+    if (raw === '') continue;
+    const tok = raw.split(/\s+/);
+    const count = pos.length / 3;
+    switch (tok[0]) {
+      case 'v': {
+        if (tok.length < 4) throw new ObjError(file, lineNo, `vertex needs 3 coordinates, found ${tok.length - 1}`);
+        for (let k = 1; k <= 3; k++) {
+          const x = Number(tok[k]);
+          if (!Number.isFinite(x) || !/^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/.test(tok[k])) {
+            throw new ObjError(file, lineNo, `bad vertex coordinate '${tok[k]}'`);
+          }
+          pos.push(x);
+        }
+        break;
+      }
+      case 'f': {
+        if (tok.length < 4) throw new ObjError(file, lineNo, `face needs at least 3 vertices, found ${tok.length - 1}`);
+        faces.push(tok.slice(1).map((t) => parseIndex(t, count, file, lineNo)));
+        break;
+      }
+      case 'l': {
+        if (tok.length < 3) throw new ObjError(file, lineNo, `line needs at least 2 vertices, found ${tok.length - 1}`);
+        lines.push(tok.slice(1).map((t) => parseIndex(t, count, file, lineNo)));
+        break;
+      }
+      default:
+        break; // vt, vn, g, o, s, usemtl, mtllib, …: kept verbatim, not interpreted
+    }
+  }
+  if (pos.length === 0) throw new ObjError(file, text.length, 'no vertices (`v` records) found');
+  let flat = true;
+  for (let i = 2; i < pos.length; i += 3) if (pos[i] !== 0) flat = false;
+  return { positions: Float64Array.from(pos), faces, lines, dim: flat ? 2 : 3, text };
+}
+
+function fmt(x: number): string {
+  return x.toPrecision(12);
+}
+
+/**
+ * Writes `data` back with its vertices replaced by `positions` (`dim` per vertex, the
+ * file's vertex order), 12 significant digits; every other line is unchanged.
+ */
+export function writeObj(data: ObjData, positions: ArrayLike<number>, dim: 2 | 3 = 3): string {
+  const n = data.positions.length / 3;
+  if (positions.length !== n * dim) {
+    throw new Error(`writeObj: ${positions.length} numbers given for ${n} vertices of dimension ${dim}`);
+  }
+  let v = 0;
+  const out = data.text.map((line) => {
+    if (!/^\s*v\s/.test(line)) return line;
+    const x = positions[v * dim];
+    const y = positions[v * dim + 1];
+    const z = dim === 3 ? positions[v * dim + 2] : 0;
+    v++;
+    return `v ${fmt(x)} ${fmt(y)} ${fmt(z)}`;
+  });
+  return out.join('\n');
+}
+
+/** Flat xyz or xy positions from OBJ data. */
+export function objPositions(data: ObjData, dim: 2 | 3): Float64Array {
+  if (dim === 3) return data.positions;
+  const n = data.positions.length / 3;
+  const out = new Float64Array(2 * n);
+  for (let i = 0; i < n; i++) {
+    out[2 * i] = data.positions[3 * i];
+    out[2 * i + 1] = data.positions[3 * i + 1];
+  }
+  return out;
+}

@@ -1,0 +1,44 @@
+/**
+ * Loading the wasm core. Call `await init()` once before anything else.
+ * - Browsers and bundlers: the `.wasm` is fetched from next to the bindings (vite and
+ *   webpack 5 resolve `new URL(..., import.meta.url)` without plugins), or from `source`.
+ * - Node 20: the `.wasm` is read from disk.
+ */
+import wasmInit, { initSync as wasmInitSync } from '../pkg/somigliana_core.js';
+
+let ready = false;
+
+function isNode(): boolean {
+  const p = (globalThis as { process?: { versions?: { node?: string } } }).process;
+  return typeof p?.versions?.node === 'string' && typeof (globalThis as { window?: unknown }).window === 'undefined';
+}
+
+/** Where the `.wasm` file lies, next to the generated bindings. */
+export const wasmUrl: URL = new URL('../pkg/somigliana_core_bg.wasm', import.meta.url);
+
+/**
+ * Loads and instantiates the wasm core (idempotent).
+ * @param source optional bytes, `WebAssembly.Module`, `Response` or URL of the `.wasm` file.
+ */
+export async function init(source?: BufferSource | WebAssembly.Module | URL | string | Response): Promise<void> {
+  if (ready) return;
+  if (source === undefined && isNode()) {
+    const fsName = 'node:fs/promises';
+    const fs = (await import(/* @vite-ignore */ /* webpackIgnore: true */ fsName)) as typeof import('node:fs/promises');
+    source = await fs.readFile(wasmUrl);
+  }
+  await wasmInit(source === undefined ? undefined : { module_or_path: source as never });
+  ready = true;
+}
+
+/** Synchronous variant for bytes or a compiled module already at hand (e.g. in a worker). */
+export function initSync(source: BufferSource | WebAssembly.Module): void {
+  if (ready) return;
+  wasmInitSync({ module: source });
+  ready = true;
+}
+
+/** Throws a clear error when the core is used before `init()`. */
+export function assertReady(component: string): void {
+  if (!ready) throw new Error(`${component}: the wasm core is not loaded; call \`await init()\` first`);
+}
