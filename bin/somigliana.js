@@ -171,7 +171,7 @@ async function main() {
   const deformer = lib.CageDeformer.create(cage, points, {
     method: o.method,
     precision: o.precision,
-    memoryLimit: o.memoryLimit ?? 8e9,
+    memoryLimit: o.memoryLimit ?? 3.5e9,
   });
   const t1 = performance.now();
   const params = { nu: o.nu, blend: o.blend, bulging: o.bulging, sigma: o.sigma };

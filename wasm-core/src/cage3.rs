@@ -80,7 +80,7 @@ pub fn point_segment_distance(x: DVec3, a: DVec3, b: DVec3) -> f64 {
 
 /// Reads a flat `[x0, y0, z0, x1, …]` array into points, checking length and finiteness.
 pub fn read_points3(positions: &[f64]) -> Result<Vec<DVec3>, CageError> {
-    if positions.len() % 3 != 0 {
+    if !positions.len().is_multiple_of(3) {
         return Err(CageError::BadLength { what: "3D cage positions", len: positions.len(), multiple: 3 });
     }
     let v: Vec<DVec3> = positions.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
@@ -174,10 +174,10 @@ impl Cage3 {
     /// assert!(err.to_string().contains("faces 0 and"));
     /// ```
     pub fn new(positions: &[f64], faces: &[u32]) -> Result<Cage3, CageError> {
-        if positions.len() % 3 != 0 {
+        if !positions.len().is_multiple_of(3) {
             return Err(CageError::BadLength { what: "3D cage positions", len: positions.len(), multiple: 3 });
         }
-        if faces.len() % 3 != 0 {
+        if !faces.len().is_multiple_of(3) {
             return Err(CageError::BadLength { what: "3D cage faces", len: faces.len(), multiple: 3 });
         }
         let nv = positions.len() / 3;
@@ -204,7 +204,7 @@ impl Cage3 {
         let min_area = 1e-14 * diameter * diameter;
         for (k, &[a, b, c]) in tris.iter().enumerate() {
             let area = 0.5 * (verts[b] - verts[a]).cross(verts[c] - verts[a]).length();
-            if a == b || b == c || c == a || !(area > min_area) {
+            if a == b || b == c || c == a || area.is_nan() || area <= min_area {
                 return Err(CageError::DegenerateFace { face: k });
             }
         }
@@ -288,7 +288,7 @@ impl Cage3 {
         }
 
         let vol = signed_volume(&verts, &tris);
-        if !(vol.abs() > 1e-12 * diameter.powi(3)) {
+        if vol.is_nan() || vol.abs() <= 1e-12 * diameter.powi(3) {
             return Err(CageError::ZeroVolume);
         }
         let flipped = vol < 0.0;

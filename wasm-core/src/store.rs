@@ -159,6 +159,14 @@ impl Layout {
             (Method::Mvc, _) => 0,
         }
     }
+    /// `(vertex stride, vertices, face stride, faces)`: in memory each point's row is stored
+    /// component-major, all vertices' first number, then all vertices' second number, …, then
+    /// the faces' numbers likewise, so that a deformation can skip whole blocks whose
+    /// coefficients vanish.
+    pub fn blocks(&self) -> (usize, usize, usize, usize) {
+        (self.vertex_stride(), self.vertices, self.face_stride(), self.faces)
+    }
+
     /// Stored numbers per point.
     pub fn row_len(&self) -> usize {
         self.vertex_stride() * self.vertices + self.face_stride() * self.faces
@@ -197,11 +205,35 @@ impl Coordinates {
     }
 
     /// The stored row of point `i` (0-based within this shard), as f64.
+    /// (In the interleaved order of the module docs: per vertex, then per face; the
+    /// storage itself is blocked component-major, see [`Layout::blocks`].)
     pub fn row(&self, i: usize) -> Vec<f64> {
         let n = self.layout.row_len();
+        let blocks = self.layout.blocks();
+        let get = |p: usize| match &self.data {
+            Data::F32(v) => v[i * n + p] as f64,
+            Data::F64(v) => v[i * n + p],
+        };
+        (0..n).map(|j| get(blocked_index(blocks, j))).collect()
+    }
+
+    /// Sum of every stored number, read once in order with independent accumulators
+    /// (the memory-bandwidth floor of a deformation, used by the benchmark).
+    pub fn stream_checksum(&self) -> f64 {
+        fn sum<S: StoreScalar>(v: &[S]) -> f64 {
+            let mut acc = [S::default(); 8];
+            let chunks = v.chunks_exact(8);
+            let rest = chunks.remainder();
+            for c in chunks {
+                for k in 0..8 {
+                    acc[k] = acc[k] + c[k];
+                }
+            }
+            acc.iter().map(|x| x.to_f64()).sum::<f64>() + rest.iter().map(|x| x.to_f64()).sum::<f64>()
+        }
         match &self.data {
-            Data::F32(v) => v[i * n..(i + 1) * n].iter().map(|x| *x as f64).collect(),
-            Data::F64(v) => v[i * n..(i + 1) * n].to_vec(),
+            Data::F32(v) => sum(v),
+            Data::F64(v) => sum(v),
         }
     }
 
@@ -267,8 +299,8 @@ impl Coordinates {
         assert_eq!(frame.row_len, self.layout.row_len(), "frame built for another layout");
         let n = self.layout.row_len();
         match &self.data {
-            Data::F32(v) => apply_rows(v, &frame.coef32, n, frame, out),
-            Data::F64(v) => apply_rows(v, &frame.coef, n, frame, out),
+            Data::F32(v) => apply_rows(v, &frame.coef_cm32, n, frame, out),
+            Data::F64(v) => apply_rows(v, &frame.coef_cm, n, frame, out),
         }
     }
 }
@@ -291,10 +323,53 @@ impl OutScalar for f64 {
 /// Storage element type.
 pub trait StoreScalar: Copy + Default + std::ops::Mul<Output = Self> + std::ops::Add<Output = Self> {
     fn to_f64(self) -> f64;
+    /// The block kernel for this storage type, if it has a vectorized one.
+    #[inline(always)]
+    fn blocks_kernel(_row: &[Self], _coef_cm: &[Self], _n: usize, _frame: &Frame, _acc: &mut [f64; 12]) -> bool {
+        false
+    }
 }
 impl StoreScalar for f32 {
     fn to_f64(self) -> f64 {
         self as f64
+    }
+    #[inline(always)]
+    fn blocks_kernel(row: &[f32], coef_cm: &[f32], n: usize, frame: &Frame, acc: &mut [f64; 12]) -> bool {
+        if !lanes::ENABLED {
+            return false;
+        }
+        acc[..frame.width].fill(0.0);
+        for b in &frame.block_plan {
+            let x = &row[b.start..b.start + b.len];
+            let col = |w: usize| &coef_cm[w * n + b.start..w * n + b.start + b.len];
+            let c = &b.cols;
+            match b.count {
+                1 => acc[c[0]] += lanes::fused::<1>(x, [col(c[0])])[0],
+                2 => {
+                    let r = lanes::fused::<2>(x, [col(c[0]), col(c[1])]);
+                    acc[c[0]] += r[0];
+                    acc[c[1]] += r[1];
+                }
+                _ => {
+                    let mut g = 0;
+                    while g < b.count {
+                        let k = (b.count - g).min(3);
+                        if k == 3 {
+                            let r = lanes::fused::<3>(x, [col(c[g]), col(c[g + 1]), col(c[g + 2])]);
+                            acc[c[g]] += r[0];
+                            acc[c[g + 1]] += r[1];
+                            acc[c[g + 2]] += r[2];
+                        } else {
+                            for h in g..g + k {
+                                acc[c[h]] += lanes::fused::<1>(x, [col(c[h])])[0];
+                            }
+                        }
+                        g += k;
+                    }
+                }
+            }
+        }
+        true
     }
 }
 impl StoreScalar for f64 {
@@ -303,16 +378,37 @@ impl StoreScalar for f64 {
     }
 }
 
+const LANES: usize = 16;
+
+/// Dot product with 16 independent lanes, so that it vectorizes (SSE natively, simd128 in
+/// wasm) without reassociating floating-point sums.
 #[inline(always)]
-fn dot_rows<S: StoreScalar, const W: usize>(row: &[S], coef: &[S]) -> [S; W] {
-    let mut acc = [S::default(); W];
-    for (j, s) in row.iter().enumerate() {
-        let c = &coef[j * W..j * W + W];
-        for w in 0..W {
-            acc[w] = acc[w] + *s * c[w];
+fn dot8<S: StoreScalar>(x: &[S], c: &[S]) -> f64 {
+    let (x8, xr) = x.as_chunks::<LANES>();
+    let (c8, cr) = c[..x.len()].as_chunks::<LANES>();
+    let mut acc = [S::default(); LANES];
+    for (a, b) in x8.iter().zip(c8) {
+        for k in 0..LANES {
+            acc[k] = acc[k] + a[k] * b[k];
         }
     }
-    acc
+    let mut t = 0.0f64;
+    for v in acc {
+        t += v.to_f64();
+    }
+    for (a, b) in xr.iter().zip(cr) {
+        t += (*a * *b).to_f64();
+    }
+    t
+}
+
+/// All `width` outputs of one point: one dot product of the row with each coefficient
+/// column (the row stays in L1 between them).
+#[inline(always)]
+fn point_outputs<S: StoreScalar>(row: &[S], coef_cm: &[S], n: usize, width: usize, acc: &mut [f64; 12]) {
+    for (w, a) in acc.iter_mut().enumerate().take(width) {
+        *a = dot8(row, &coef_cm[w * n..(w + 1) * n]);
+    }
 }
 
 fn finish_point<O: OutScalar>(acc: &[f64], frame: &Frame, out: &mut [O]) {
@@ -334,47 +430,142 @@ fn finish_point<O: OutScalar>(acc: &[f64], frame: &Frame, out: &mut [O]) {
             x = p.to_array();
         }
     } else {
-        x[..d].copy_from_slice(&acc[..d]);
+        // x = post · y (post column-major d×d).
+        for (r, xr) in x.iter_mut().enumerate().take(d) {
+            *xr = (0..d).map(|c| frame.post[c * d + r] * acc[c]).sum();
+        }
     }
     for k in 0..d {
         out[k] = O::from_f64(x[k] + frame.center[k]);
     }
 }
 
-fn apply_rows<S: StoreScalar, O: OutScalar>(data: &[S], coef: &[S], n: usize, frame: &Frame, out: &mut [O]) {
+fn apply_rows<S: StoreScalar, O: OutScalar>(data: &[S], coef_cm: &[S], n: usize, frame: &Frame, out: &mut [O]) {
     let d = frame.dim;
     let count = out.len() / d;
-    let mut acc64 = [0.0f64; 12];
+    let mut acc = [0.0f64; 12];
     for i in 0..count {
         let row = &data[i * n..(i + 1) * n];
-        match frame.width {
-            2 => {
-                let a = dot_rows::<S, 2>(row, coef);
-                for (k, v) in a.iter().enumerate() {
-                    acc64[k] = v.to_f64();
-                }
+        if S::blocks_kernel(row, coef_cm, n, frame, &mut acc) {
+        } else if frame.dense {
+            point_outputs(row, coef_cm, n, frame.width, &mut acc);
+        } else {
+            for (w, segs) in frame.segments.iter().enumerate() {
+                let col = &coef_cm[w * n..(w + 1) * n];
+                acc[w] = segs.iter().map(|&(s0, len)| dot8(&row[s0..s0 + len], &col[s0..s0 + len])).sum();
             }
-            3 => {
-                let a = dot_rows::<S, 3>(row, coef);
-                for (k, v) in a.iter().enumerate() {
-                    acc64[k] = v.to_f64();
-                }
-            }
-            6 => {
-                let a = dot_rows::<S, 6>(row, coef);
-                for (k, v) in a.iter().enumerate() {
-                    acc64[k] = v.to_f64();
-                }
-            }
-            12 => {
-                let a = dot_rows::<S, 12>(row, coef);
-                for (k, v) in a.iter().enumerate() {
-                    acc64[k] = v.to_f64();
-                }
-            }
-            w => unreachable!("frame width {w}"),
         }
-        finish_point(&acc64[..frame.width], frame, &mut out[i * d..(i + 1) * d]);
+        finish_point(&acc[..frame.width], frame, &mut out[i * d..(i + 1) * d]);
+    }
+}
+
+/// Explicit 4-lane f32 vectors: simd128 in wasm, SSE2 on x86-64 (both always present for
+/// the builds we ship), so the block kernel below vectorizes predictably.
+mod lanes {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    mod imp {
+        use core::arch::wasm32::*;
+        pub type V = v128;
+        pub const ENABLED: bool = true;
+        #[inline(always)]
+        pub fn zero() -> V {
+            f32x4_splat(0.0)
+        }
+        /// # Safety
+        /// `p` must point to 4 readable f32.
+        #[inline(always)]
+        pub unsafe fn load(p: *const f32) -> V {
+            v128_load(p as *const v128)
+        }
+        #[inline(always)]
+        pub fn madd(acc: V, a: V, b: V) -> V {
+            f32x4_add(acc, f32x4_mul(a, b))
+        }
+        #[inline(always)]
+        pub fn hsum(v: V) -> f64 {
+            (f32x4_extract_lane::<0>(v) as f64 + f32x4_extract_lane::<1>(v) as f64)
+                + (f32x4_extract_lane::<2>(v) as f64 + f32x4_extract_lane::<3>(v) as f64)
+        }
+    }
+    #[cfg(target_arch = "x86_64")]
+    mod imp {
+        use core::arch::x86_64::*;
+        pub type V = __m128;
+        pub const ENABLED: bool = true;
+        #[inline(always)]
+        pub fn zero() -> V {
+            unsafe { _mm_setzero_ps() }
+        }
+        /// # Safety
+        /// `p` must point to 4 readable f32.
+        #[inline(always)]
+        pub unsafe fn load(p: *const f32) -> V {
+            _mm_loadu_ps(p)
+        }
+        #[inline(always)]
+        pub fn madd(acc: V, a: V, b: V) -> V {
+            unsafe { _mm_add_ps(acc, _mm_mul_ps(a, b)) }
+        }
+        #[inline(always)]
+        pub fn hsum(v: V) -> f64 {
+            let mut a = [0f32; 4];
+            unsafe { _mm_storeu_ps(a.as_mut_ptr(), v) };
+            (a[0] as f64 + a[1] as f64) + (a[2] as f64 + a[3] as f64)
+        }
+    }
+    #[cfg(not(any(all(target_arch = "wasm32", target_feature = "simd128"), target_arch = "x86_64")))]
+    mod imp {
+        pub type V = [f32; 4];
+        pub const ENABLED: bool = false;
+        pub fn zero() -> V {
+            [0.0; 4]
+        }
+        pub unsafe fn load(p: *const f32) -> V {
+            [*p, *p.add(1), *p.add(2), *p.add(3)]
+        }
+        pub fn madd(acc: V, a: V, b: V) -> V {
+            [acc[0] + a[0] * b[0], acc[1] + a[1] * b[1], acc[2] + a[2] * b[2], acc[3] + a[3] * b[3]]
+        }
+        pub fn hsum(v: V) -> f64 {
+            (v[0] as f64 + v[1] as f64) + (v[2] as f64 + v[3] as f64)
+        }
+    }
+    pub use imp::*;
+
+    /// `G` dot products of `x` with `cols[g]` in one pass over `x` (each load of `x` feeds
+    /// `G` multiply-adds), 8 floats per step.
+    #[inline(always)]
+    pub fn fused<const G: usize>(x: &[f32], cols: [&[f32]; G]) -> [f64; G] {
+        let n = x.len();
+        for c in &cols {
+            assert!(c.len() >= n);
+        }
+        let mut a0 = [zero(); G];
+        let mut a1 = [zero(); G];
+        let n8 = n / 8 * 8;
+        let mut j = 0;
+        while j < n8 {
+            // SAFETY: j + 8 <= n and every column has at least n elements (asserted above).
+            unsafe {
+                let x0 = load(x.as_ptr().add(j));
+                let x1 = load(x.as_ptr().add(j + 4));
+                for g in 0..G {
+                    let p = cols[g].as_ptr().add(j);
+                    a0[g] = madd(a0[g], x0, load(p));
+                    a1[g] = madd(a1[g], x1, load(p.add(4)));
+                }
+            }
+            j += 8;
+        }
+        let mut out = [0.0f64; G];
+        for g in 0..G {
+            let mut t = hsum(a0[g]) + hsum(a1[g]);
+            for i in n8..n {
+                t += (x[i] * cols[g][i]) as f64;
+            }
+            out[g] = t;
+        }
+        out
     }
 }
 
@@ -386,22 +577,117 @@ pub struct Frame {
     pub width: usize,
     pub solve: bool,
     pub row_len: usize,
-    /// `row_len × width`, row-major, f64.
+    /// `row_len × width`, row-major, f64 (as built).
     pub coef: Vec<f64>,
-    /// The same in f32 (used with f32 storage).
-    pub coef32: Vec<f32>,
+    /// The same, column-major (`width` columns of `row_len`), f64 and f32, as applied.
+    pub coef_cm: Vec<f64>,
+    pub coef_cm32: Vec<f32>,
     /// Added to every output point (the deformed cage's centroid).
     pub center: [f64; 3],
+    /// Without the per-point solve, the output is `post · y + center` (column-major d×d):
+    /// the Somigliana coefficients are built in the frame of the global rotation, where many
+    /// of them are exactly zero.
+    pub post: [f64; 9],
+    /// Per column, the `(start, len)` runs of stored positions with a non-zero coefficient.
+    pub segments: Vec<Vec<(usize, usize)>>,
+    /// `true` when every column uses every stored number (the dense kernel is used).
+    pub dense: bool,
+    /// Per stored block (one component for every vertex or face), the columns that use it.
+    pub block_plan: Vec<BlockPlan>,
+    /// Block structure of the stored row: (vertex stride, vertices, face stride, faces).
+    blocks: (usize, usize, usize, usize),
+}
+
+/// One stored block and the (up to 12) output columns with non-zero coefficients on it.
+#[derive(Debug, Clone)]
+pub struct BlockPlan {
+    pub start: usize,
+    pub len: usize,
+    pub cols: [usize; 12],
+    pub count: usize,
 }
 
 impl Frame {
-    fn new(dim: usize, solve: bool, row_len: usize, center: [f64; 3]) -> Frame {
+    fn new(dim: usize, solve: bool, blocks: (usize, usize, usize, usize), center: [f64; 3]) -> Frame {
         let width = if solve { dim + dim * dim } else { dim };
-        Frame { dim, width, solve, row_len, coef: vec![0.0; row_len * width], coef32: Vec::new(), center }
+        let row_len = blocks.0 * blocks.1 + blocks.2 * blocks.3;
+        let mut post = [0.0; 9];
+        for k in 0..dim {
+            post[k * dim + k] = 1.0;
+        }
+        Frame {
+            dim,
+            width,
+            solve,
+            row_len,
+            coef: vec![0.0; row_len * width],
+            coef_cm: Vec::new(),
+            coef_cm32: Vec::new(),
+            center,
+            post,
+            segments: Vec::new(),
+            dense: true,
+            block_plan: Vec::new(),
+            blocks,
+        }
     }
 
+    fn set_post(&mut self, m: &[f64]) {
+        self.post[..m.len()].copy_from_slice(m);
+    }
+
+    /// Reorders the coefficients from the interleaved row order in which they were built
+    /// into the stored (blocked) order, column-major, and finds each column's non-zero runs.
     fn done(mut self) -> Frame {
-        self.coef32 = self.coef.iter().map(|x| *x as f32).collect();
+        let (n, w) = (self.row_len, self.width);
+        let mut cm = vec![0.0; n * w];
+        for j in 0..n {
+            let p = blocked_index(self.blocks, j);
+            for c in 0..w {
+                cm[c * n + p] = self.coef[j * w + c];
+            }
+        }
+        // Whole blocks (one stored component for every vertex or face) whose coefficients
+        // all vanish are skipped; adjacent active blocks merge into one run.
+        let (vs, nv, fs, nf) = self.blocks;
+        let mut spans: Vec<(usize, usize)> = (0..vs).map(|k| (k * nv, nv)).collect();
+        spans.extend((0..fs).map(|k| (vs * nv + k * nf, nf)));
+        self.segments = (0..w)
+            .map(|c| {
+                let col = &cm[c * n..(c + 1) * n];
+                let mut runs: Vec<(usize, usize)> = Vec::new();
+                for &(s0, len) in &spans {
+                    if len == 0 || col[s0..s0 + len].iter().all(|v| *v == 0.0) {
+                        continue;
+                    }
+                    match runs.last_mut() {
+                        Some((r0, rl)) if *r0 + *rl == s0 => *rl += len,
+                        _ => runs.push((s0, len)),
+                    }
+                }
+                runs
+            })
+            .collect();
+        self.block_plan = spans
+            .iter()
+            .filter(|(_, len)| *len > 0)
+            .filter_map(|&(s0, len)| {
+                let mut cols = [0usize; 12];
+                let mut count = 0;
+                for c in 0..w {
+                    if cm[c * n + s0..c * n + s0 + len].iter().any(|v| *v != 0.0) {
+                        cols[count] = c;
+                        count += 1;
+                    }
+                }
+                (count > 0).then_some(BlockPlan { start: s0, len, cols, count })
+            })
+            .collect();
+        let used: usize = self.segments.iter().map(|r| r.iter().map(|x| x.1).sum::<usize>()).sum();
+        // The sparse kernel pays off when at least a sixth of the work is skipped.
+        self.dense = used * 6 > 5 * n * w;
+        self.coef_cm32 = cm.iter().map(|x| *x as f32).collect();
+        self.coef_cm = cm;
         self
     }
 
@@ -414,7 +700,7 @@ impl Frame {
     pub fn mvc(dim: usize, def: &[f64]) -> Frame {
         let nv = def.len() / dim;
         let c = centroid(dim, def);
-        let mut f = Frame::new(dim, false, nv, c);
+        let mut f = Frame::new(dim, false, (1, nv, 0, 0), c);
         for i in 0..nv {
             let u: Vec<f64> = (0..dim).map(|k| def[i * dim + k] - c[k]).collect();
             f.set(i, &u);
@@ -426,7 +712,7 @@ impl Frame {
     pub fn green2(cage: &Cage2, def: &[DVec2]) -> Frame {
         let nv = cage.len();
         let c = centroid2(def);
-        let mut f = Frame::new(2, false, 2 * nv, [c.x, c.y, 0.0]);
+        let mut f = Frame::new(2, false, (1, nv, 1, nv), [c.x, c.y, 0.0]);
         for (i, v) in def.iter().enumerate() {
             let u = *v - c;
             f.set(i, &[u.x, u.y]);
@@ -443,7 +729,7 @@ impl Frame {
     pub fn green3(cage: &Cage3, def: &[DVec3]) -> Frame {
         let nv = cage.len();
         let c = centroid3(def);
-        let mut f = Frame::new(3, false, nv + cage.faces.len(), c.to_array());
+        let mut f = Frame::new(3, false, (1, nv, 1, cage.faces.len()), c.to_array());
         for (i, v) in def.iter().enumerate() {
             f.set(i, &(*v - c).to_array());
         }
@@ -463,11 +749,17 @@ impl Frame {
         let (c1, c2) = traction_factors(2, nu);
         let c = centroid2(def);
         let vs = somigliana2::VERTEX_STRIDE;
-        let mut f = Frame::new(2, solve, (vs + somigliana2::FACE_STRIDE) * nv, [c.x, c.y, 0.0]);
+        let mut f = Frame::new(2, solve, (vs, nv, somigliana2::FACE_STRIDE, nv), [c.x, c.y, 0.0]);
+        // Without the solve every rotation is R: build in R's frame (y = Rᵀ(x̃ − c)), where
+        // the rotation columns are unit vectors and many coefficients vanish; then x̃ = R y + c.
+        let global = DMat2::from_angle(pose.similarity.angle);
+        if !solve {
+            f.set_post(&global.to_cols_array());
+        }
         for i in 0..nv {
-            let r = DMat2::from_angle(pose.vertex_angle[i]);
+            let r = if solve { DMat2::from_angle(pose.vertex_angle[i]) } else { DMat2::IDENTITY };
             let (cx, cy) = (r.x_axis, r.y_axis);
-            let u = def[i] - c;
+            let u = if solve { def[i] - c } else { global.transpose() * (def[i] - c) };
             let z = r.transpose() * u;
             let ju = DVec2::new(-u.y, u.x);
             let rows = [u * c1 + cx * (c2 * z.x), u * c1 + cy * (c2 * z.y), (cx * z.y + cy * z.x) * c2, ju * c1];
@@ -494,8 +786,12 @@ impl Frame {
         let base = vs * nv;
         for k in 0..nv {
             let m = pose.balanced[k];
-            let r = DMat2::from_angle(pose.edge_angle[k]);
-            let l = pose.direction[k] * (-kappa * (3.0 - 4.0 * nu) * m);
+            let (r, t) = if solve {
+                (DMat2::from_angle(pose.edge_angle[k]), pose.direction[k])
+            } else {
+                (DMat2::IDENTITY, global.transpose() * pose.direction[k])
+            };
+            let l = t * (-kappa * (3.0 - 4.0 * nu) * m);
             let gx = r.x_axis * (kappa * m);
             let gy = r.y_axis * (kappa * m);
             let fs = somigliana2::FACE_STRIDE;
@@ -514,11 +810,16 @@ impl Frame {
         let c = centroid3(def);
         let vs = somigliana3::VERTEX_STRIDE;
         let fs = somigliana3::FACE_STRIDE;
-        let mut f = Frame::new(3, solve, vs * nv + fs * nf, c.to_array());
+        let mut f = Frame::new(3, solve, (vs, nv, fs, nf), c.to_array());
+        // Without the solve every rotation is R: build in R's frame, then x̃ = R y + c.
+        let global = DMat3::from_quat(pose.similarity.rotation);
+        if !solve {
+            f.set_post(&global.to_cols_array());
+        }
         for i in 0..nv {
-            let r = DMat3::from_quat(pose.vertex_rotation[i]);
+            let r = if solve { DMat3::from_quat(pose.vertex_rotation[i]) } else { DMat3::IDENTITY };
             let cols = [r.x_axis, r.y_axis, r.z_axis];
-            let u = def[i] - c;
+            let u = if solve { def[i] - c } else { global.transpose() * (def[i] - c) };
             let z = r.transpose() * u;
             let za = z.to_array();
             // Order of the stored numbers: Qxx Qyy Qzz Qxy Qxz Qyz wx wy wz.
@@ -553,13 +854,32 @@ impl Frame {
         let base = vs * nv;
         for k in 0..nf {
             let m = pose.balanced[k];
-            let r = DMat3::from_quat(pose.face_rotation[k]);
-            f.set(base + fs * k, &(pose.direction[k] * (kappa * (3.0 - 4.0 * nu) * m)).to_array());
+            let (r, t) = if solve {
+                (DMat3::from_quat(pose.face_rotation[k]), pose.direction[k])
+            } else {
+                (DMat3::IDENTITY, global.transpose() * pose.direction[k])
+            };
+            f.set(base + fs * k, &(t * (kappa * (3.0 - 4.0 * nu) * m)).to_array());
             f.set(base + fs * k + 1, &(r.x_axis * (kappa * m)).to_array());
             f.set(base + fs * k + 2, &(r.y_axis * (kappa * m)).to_array());
             f.set(base + fs * k + 3, &(r.z_axis * (kappa * m)).to_array());
         }
         f.done()
+    }
+}
+
+/// Stored position of the number at interleaved row index `j` (vertex-major `vs·i + k`,
+/// then face-major `vs·V + fs·f + k`): the row is stored component-major in blocks,
+/// `k·V + i` for vertices and `vs·V + k·F + f` for faces.
+#[inline]
+fn blocked_index(blocks: (usize, usize, usize, usize), j: usize) -> usize {
+    let (vs, nv, fs, nf) = blocks;
+    let vlen = vs * nv;
+    if j < vlen {
+        (j % vs) * nv + j / vs
+    } else {
+        let q = j - vlen;
+        vlen + (q % fs) * nf + q / fs
     }
 }
 
@@ -733,22 +1053,22 @@ impl Precompute {
                 (AnyCage::D3(c), Method::Mvc) => mvc3::mvc3_point(&c.verts, &c.faces, DVec3::new(p[0], p[1], p[2]), v),
             }
             let vl = v.len();
+            let blocks = self.coords.layout.blocks();
             match &mut self.coords.data {
                 Data::F32(out) => {
                     let row = &mut out[i * n..(i + 1) * n];
-                    for (o, x) in row[..vl].iter_mut().zip(v.iter()) {
-                        *o = *x as f32;
-                    }
-                    for (o, x) in row[vl..].iter_mut().zip(f.iter()) {
-                        *o = *x as f32;
+                    for (j, x) in v.iter().chain(f.iter()).enumerate() {
+                        row[blocked_index(blocks, j)] = *x as f32;
                     }
                 }
                 Data::F64(out) => {
                     let row = &mut out[i * n..(i + 1) * n];
-                    row[..vl].copy_from_slice(v);
-                    row[vl..].copy_from_slice(f);
+                    for (j, x) in v.iter().chain(f.iter()).enumerate() {
+                        row[blocked_index(blocks, j)] = *x;
+                    }
                 }
             }
+            debug_assert_eq!(vl + f.len(), n);
         }
         self.done = end;
         self.coords.count - self.done

@@ -236,6 +236,14 @@ export class CageDeformer {
     return guard(C, () => raw.partitionOfUnityError(nu));
   }
 
+  /**
+   * Reads every stored number once and returns their sum: the memory-streaming floor of
+   * a deformation, for benchmarks.
+   */
+  streamChecksum(): number {
+    return this.live('CageDeformer.streamChecksum').streamChecksum();
+  }
+
   /** Frees the stored coordinates. Safe to call twice. */
   dispose(): void {
     this.raw?.free();

@@ -19,7 +19,7 @@
 //! the triangle seen from `x` (Van Oosterom–Strackee, one `atan2`), and for each edge `e`
 //! (from `P` to `Q`, length `L`) its single-layer line integral
 //! `E_e = ∫_e 1/r dl = log((r_P + r_Q + L)/(r_P + r_Q − L))`, evaluated without cancellation
-//! as `log1p(L (r_P + r_Q + L) / τ)` with `τ = r_P r_Q + r_P·r_Q`, and
+//! as `log(1 + L (r_P + r_Q + L) / τ)` with `τ = r_P r_Q + r_P·r_Q`, and
 //! `τ = |r_P × r_Q|² / (r_P r_Q − r_P·r_Q)` when `r_P·r_Q < 0` (one logarithm per edge).
 //! With `M_e = e × n` (the outward in-plane edge normal, of length `L`),
 //! `σ_e = M_e·r_P` (so that the barycentric coordinate of the foot of `x` is
@@ -53,7 +53,7 @@ fn edge_single_layer(rp: DVec3, rq: DVec3, lp: f64, lq: f64, len: f64) -> f64 {
     let dot = rp.dot(rq);
     // τ = lp lq + rp·rq = ((lp + lq)² − L²)/2, written so that nothing cancels.
     let tau = if dot >= 0.0 { lp * lq + dot } else { rp.cross(rq).length_squared() / (lp * lq - dot) };
-    (len * (lp + lq + len) / tau).ln_1p()
+    (1.0 + len * (lp + lq + len) / tau).ln()
 }
 
 /// Green coordinate contributions of one triangle `(a, b, c)` (counter-clockwise seen from
@@ -80,7 +80,8 @@ pub fn green3_triangle(a: DVec3, b: DVec3, c: DVec3, x: DVec3) -> ([f64; 3], f64
     let e = [c - b, a - c, b - a];
     let nn = e[2].cross(c - a);
     let a2 = nn.length(); // twice the area
-    let n = nn / a2;
+    let inv_a2 = 1.0 / a2;
+    let n = nn * inv_a2;
     let h = n.dot(r[0]);
     let den = l[0] * l[1] * l[2] + r[0].dot(r[1]) * l[2] + r[1].dot(r[2]) * l[0] + r[2].dot(r[0]) * l[1];
     let omega = 2.0 * (a2 * h).atan2(den);
@@ -92,13 +93,13 @@ pub fn green3_triangle(a: DVec3, b: DVec3, c: DVec3, x: DVec3) -> ([f64; 3], f64
     for j in 0..3 {
         let (p, q) = ((j + 1) % 3, (j + 2) % 3);
         let len = e[j].length();
-        let k = edge_single_layer(r[p], r[q], l[p], l[q], len) / len;
+        let k = edge_single_layer(r[p], r[q], l[p], l[q], len) * len.recip();
         m[j] = e[j].cross(n);
         sigma[j] = m[j].dot(r[p]);
         w += m[j] * k;
         single += sigma[j] * k;
     }
-    let s = INV_4PI / a2;
+    let s = INV_4PI * inv_a2;
     let phi = [
         (sigma[0] * omega + h * m[0].dot(w)) * s,
         (sigma[1] * omega + h * m[1].dot(w)) * s,

@@ -18,23 +18,28 @@
 //! instead of half-angle identities. Robust cases of the paper's pseudo-code:
 //!
 //! - `x` at a vertex (`d_j ≤ 1e-12 · max_i d_i`): `λ = δ_j`;
-//! - `x` on a face or an edge (`π − ½ Σ θ_j ≤ 1e-12`): barycentric interpolation on that
-//!   face with weights `sin θ_j d_{j+1} d_{j+2}`;
-//! - `x` in the plane of a face but outside it (`|det| ≤ 1e-9` and the foot of `x` outside
-//!   the triangle): the face contributes nothing (its exact contribution is `O(det)`, and
-//!   the formula above loses about `1e-16/|det|` to cancellation there).
+//! - `x` on a face or an edge (`|det| ≤ 1e-13` and the foot of `x` in the closed triangle):
+//!   barycentric interpolation on that face with the paper's weights `sin θ_j d_{j+1} d_{j+2}`;
+//! - `x` in the plane of a face but outside it (`|det| ≤ 1e-13`, foot outside): the face
+//!   contributes nothing (its exact contribution vanishes linearly with `det`).
+//!
+//! The paper detects the on-face case by `π − ½ Σ θ_j < ε`; that quantity is only
+//! quadratic in the distance to the face, so in f64 it would snap every point within about
+//! `1e-6` of the face size onto the face (an error of that size). `det` is linear in the
+//! distance, which lets the snap radius shrink to `~1e-13` of the face size.
+//!
+//! Accuracy measured by the tests (linear reproduction, relative to the cage diameter): about
+//! `1e-15` at random interior and exterior points, at `1e-2 … 1e-6` of the face size from
+//! a face, and in or near (down to `1e-14`) the planes of faces outside them.
 //!
 //! # References
 //! T. Ju, S. Schaefer, J. Warren, *Mean value coordinates for closed triangular meshes*,
 //! ACM Transactions on Graphics 24(3) (SIGGRAPH 2005), 561–566.
 
 use glam::DVec3;
-use std::f64::consts::PI;
 
-/// `π − ½ Σ θ_j` below which `x` is taken to lie on the face (or one of its edges).
-const ON_FACE: f64 = 1e-12;
-/// `|det[u_0, u_1, u_2]|` below which a face whose plane contains `x` is ignored.
-const IN_PLANE: f64 = 1e-9;
+/// `|det[u_0, u_1, u_2]|` below which `x` is taken to lie in the plane of a face.
+const IN_PLANE: f64 = 1e-13;
 
 /// Mean value coordinates of `x` for the cage `(verts, faces)`, normalized to sum to 1.
 ///
@@ -81,42 +86,43 @@ pub fn mvc3_point(verts: &[DVec3], faces: &[[usize; 3]], x: DVec3, out: &mut [f6
         let p = [verts[f[0]], verts[f[1]], verts[f[2]]];
         let r = [p[0] - x, p[1] - x, p[2] - x];
         let d = [r[0].length(), r[1].length(), r[2].length()];
-        let u = [r[0] / d[0], r[1] / d[1], r[2] / d[2]];
+        let u = [r[0] * d[0].recip(), r[1] * d[1].recip(), r[2] * d[2].recip()];
         let q = [u[1].cross(u[2]), u[2].cross(u[0]), u[0].cross(u[1])];
         let s = [q[0].length(), q[1].length(), q[2].length()];
-        let theta = [s[0].atan2(u[1].dot(u[2])), s[1].atan2(u[2].dot(u[0])), s[2].atan2(u[0].dot(u[1]))];
-        let half = 0.5 * (theta[0] + theta[1] + theta[2]);
-        if PI - half <= ON_FACE {
-            // On the face (or on one of its edges): barycentric interpolation.
-            out.fill(0.0);
-            let w = [s[0] * d[1] * d[2], s[1] * d[2] * d[0], s[2] * d[0] * d[1]];
-            let sum = w[0] + w[1] + w[2];
-            for j in 0..3 {
-                out[f[j]] += w[j] / sum;
-            }
-            return;
-        }
-        // det[u0, u1, u2] from the face normal (no cancellation between the r's).
+        // det[u0, u1, u2] from the face normal and the nearest corner (least round-off).
         let nn = (p[1] - p[0]).cross(p[2] - p[0]);
-        let det = nn.dot(r[0]) / (d[0] * d[1] * d[2]);
+        let near = if d[0] <= d[1] && d[0] <= d[2] { 0 } else if d[1] <= d[2] { 1 } else { 2 };
+        let det = nn.dot(r[near]) / (d[0] * d[1] * d[2]);
         if det.abs() <= IN_PLANE {
-            // In (or very near) the plane of the face: outside it, the face adds nothing.
-            let inside = (0..3).all(|j| {
+            // x lies in the plane of the face: on it (or on one of its edges) the coordinates
+            // are the barycentric ones; outside it the face contributes nothing.
+            let a2 = nn.length_squared();
+            let on = (0..3).all(|j| {
                 let (a, b) = ((j + 1) % 3, (j + 2) % 3);
-                (p[b] - p[a]).cross(nn).dot(r[a]) >= 0.0
+                (p[b] - p[a]).cross(nn).dot(r[a]) >= -1e-12 * a2
             });
-            if !inside || det == 0.0 {
-                continue;
+            if on {
+                out.fill(0.0);
+                let w = [s[0] * d[1] * d[2], s[1] * d[2] * d[0], s[2] * d[0] * d[1]];
+                let sum = w[0] + w[1] + w[2];
+                for j in 0..3 {
+                    out[f[j]] += w[j] / sum;
+                }
+                return;
             }
+            continue;
         }
+        // Mean vector of the spherical triangle: ½ Σ θ_j q_j / |q_j|, θ_j = atan2(|q_j|, cos θ_j).
         let mut m = DVec3::ZERO;
         for j in 0..3 {
             if s[j] > 0.0 {
-                m += q[j] * (0.5 * theta[j] / s[j]);
+                let theta = s[j].atan2(u[(j + 1) % 3].dot(u[(j + 2) % 3]));
+                m += q[j] * (0.5 * theta / s[j]);
             }
         }
+        let inv_det = det.recip();
         for j in 0..3 {
-            out[f[j]] += m.dot(q[j]) / (det * d[j]);
+            out[f[j]] += m.dot(q[j]) * inv_det / d[j];
         }
     }
     let sum: f64 = out.iter().sum();

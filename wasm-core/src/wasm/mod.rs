@@ -233,6 +233,13 @@ impl RawCoordinates {
         Ok(self.coords.partition_of_unity_error(nu))
     }
 
+    /// Reads every stored number once and returns their sum: the memory-streaming baseline
+    /// of the benchmark (a deformation cannot be faster than this).
+    #[wasm_bindgen(js_name = streamChecksum)]
+    pub fn stream_checksum(&self) -> f64 {
+        self.coords.stream_checksum()
+    }
+
     /// Copies the stored row of point `i` (0-based in this shard) into `out` (f64).
     #[wasm_bindgen(js_name = readRow)]
     pub fn read_row(&self, i: u32, out: &mut [f64]) -> Result<(), JsError> {

@@ -1,0 +1,71 @@
+#!/usr/bin/env node
+// `npm test`: builds what is stale, then runs every suite — the native Rust tests
+// (cargo test), the TypeScript API and CLI through the real wasm in Node (vitest), and the
+// browser tests in headless Chromium — and prints one closing line with the totals.
+import { spawn } from 'node:child_process';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const strip = (s) => s.replace(/\x1b\[[0-9;]*m/g, '');
+
+function run(name, cmd, args, count) {
+  return new Promise((resolve) => {
+    process.stdout.write(`\n=== ${name}: ${cmd} ${args.join(' ')}\n`);
+    const child = spawn(cmd, args, { cwd: root, stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, FORCE_COLOR: '0' } });
+    let text = '';
+    child.stdout.on('data', (d) => {
+      text += d;
+      process.stdout.write(d);
+    });
+    child.stderr.on('data', (d) => {
+      text += d;
+      process.stderr.write(d);
+    });
+    child.on('close', (code) => resolve({ name, code, ...count(strip(text)) }));
+  });
+}
+
+const cargoCount = (t) => {
+  let passed = 0;
+  let failed = 0;
+  for (const m of t.matchAll(/test result: \w+\. (\d+) passed; (\d+) failed/g)) {
+    passed += +m[1];
+    failed += +m[2];
+  }
+  return { passed, failed };
+};
+const vitestCount = (t) => {
+  const m = /Tests\s+(?:(\d+) failed\s*\|\s*)?(\d+) passed/.exec(t);
+  return m ? { passed: +m[2], failed: +(m[1] ?? 0) } : { passed: 0, failed: 0 };
+};
+const plainCount = (t) => {
+  const all = [...t.matchAll(/^(\d+) passed, (\d+) failed/gm)];
+  const m = all[all.length - 1];
+  return m ? { passed: +m[1], failed: +m[2] } : { passed: 0, failed: 0 };
+};
+
+const steps = [
+  ['build', process.execPath, [join(root, 'scripts', 'build.mjs')], () => ({ passed: 0, failed: 0 })],
+  ['rust', 'cargo', ['test', '--manifest-path', join(root, 'wasm-core', 'Cargo.toml')], cargoCount],
+  ['vitest', join(root, 'node_modules', '.bin', 'vitest'), ['run'], vitestCount],
+  ['browser', process.execPath, [join(root, 'tests', 'browser', 'run.mjs')], plainCount],
+];
+
+const results = [];
+for (const [name, cmd, args, count] of steps) {
+  const r = await run(name, cmd, args, count);
+  results.push(r);
+  if (name === 'build' && r.code !== 0) break;
+}
+let passed = 0;
+let failed = 0;
+process.stdout.write('\n=== summary\n');
+for (const r of results) {
+  const bad = r.code !== 0 && r.failed === 0 ? 1 : r.failed;
+  passed += r.passed;
+  failed += bad;
+  process.stdout.write(`${r.name.padEnd(8)} exit ${r.code}  ${r.passed} passed, ${bad} failed\n`);
+}
+process.stdout.write(`total: ${passed} passed, ${failed} failed\n`);
+process.exit(failed === 0 && results.every((r) => r.code === 0) ? 0 : 1);

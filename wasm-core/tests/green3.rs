@@ -1,0 +1,460 @@
+//! 3D Green coordinates: partition of unity and linear reproduction inside convex and
+//! non-convex cages (random points, near-boundary points, points in face planes), agreement
+//! with brute-force adaptive quadrature on single triangles, and the face stretch.
+//!
+//! Random cases are named by their seed in the assert messages (splitmix64, below).
+
+use glam::DVec3;
+use somigliana_core::cage3::Cage3;
+use somigliana_core::coords::green3::{green3_point, green3_stretch, green3_triangle};
+use somigliana_core::kernels::gauss::gauss_legendre01;
+use std::f64::consts::PI;
+
+// ---------------------------------------------------------------- helpers
+
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    fn f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.f64()
+    }
+    fn vec_in(&mut self, lo: DVec3, hi: DVec3) -> DVec3 {
+        DVec3::new(self.range(lo.x, hi.x), self.range(lo.y, hi.y), self.range(lo.z, hi.z))
+    }
+    fn unit(&mut self) -> DVec3 {
+        loop {
+            let v = self.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0));
+            let l = v.length();
+            if l > 0.1 && l <= 1.0 {
+                return v / l;
+            }
+        }
+    }
+}
+
+fn build(v: &[DVec3], f: &[[usize; 3]]) -> Cage3 {
+    let pos: Vec<f64> = v.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+    let idx: Vec<u32> = f.iter().flat_map(|t| t.map(|i| i as u32)).collect();
+    Cage3::new(&pos, &idx).expect("test cage must be valid")
+}
+
+/// Splits every triangle into four (conforming midpoint subdivision).
+fn subdivide(v: &mut Vec<DVec3>, f: &[[usize; 3]]) -> Vec<[usize; 3]> {
+    let mut mid = std::collections::HashMap::new();
+    let mut get = |a: usize, b: usize, v: &mut Vec<DVec3>| {
+        *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+            v.push(0.5 * (v[a] + v[b]));
+            v.len() - 1
+        })
+    };
+    let mut out = Vec::new();
+    for &[a, b, c] in f {
+        let (ab, bc, ca) = (get(a, b, v), get(b, c, v), get(c, a, v));
+        out.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+    }
+    out
+}
+
+/// Axis-aligned box `[lo, hi]`, 12 faces counter-clockwise seen from outside.
+fn cube(lo: DVec3, hi: DVec3) -> Cage3 {
+    let v: Vec<DVec3> = (0..8)
+        .map(|i| DVec3::new(if i & 1 == 0 { lo.x } else { hi.x }, if i & 2 == 0 { lo.y } else { hi.y }, if i & 4 == 0 { lo.z } else { hi.z }))
+        .collect();
+    let f = [
+        [0, 2, 1], [1, 2, 3], // z = lo
+        [4, 5, 6], [5, 7, 6], // z = hi
+        [0, 1, 4], [1, 5, 4], // y = lo
+        [2, 6, 3], [3, 6, 7], // y = hi
+        [0, 4, 2], [2, 4, 6], // x = lo
+        [1, 3, 5], [3, 7, 5], // x = hi
+    ];
+    build(&v, &f)
+}
+
+/// Unit icosphere after `n` subdivisions.
+fn icosphere(n: usize) -> Cage3 {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut v: Vec<DVec3> = [
+        (-1.0, t, 0.0), (1.0, t, 0.0), (-1.0, -t, 0.0), (1.0, -t, 0.0),
+        (0.0, -1.0, t), (0.0, 1.0, t), (0.0, -1.0, -t), (0.0, 1.0, -t),
+        (t, 0.0, -1.0), (t, 0.0, 1.0), (-t, 0.0, -1.0), (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+    .collect();
+    let mut f: Vec<[usize; 3]> = vec![
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
+        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
+        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
+        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ];
+    for _ in 0..n {
+        f = subdivide(&mut v, &f);
+        for p in v.iter_mut() {
+            *p = p.normalize();
+        }
+    }
+    build(&v, &f)
+}
+
+/// Non-convex L-shaped prism: the L = [0,2]×[0,1] ∪ [0,1]×[0,2], extruded over z ∈ [0,1],
+/// after `n` subdivisions (20 · 4ⁿ faces). Its reflex faces x = 1 and y = 1 have planes
+/// that cut through the interior.
+fn l_block(n: usize) -> Cage3 {
+    let poly = [(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0)];
+    let mut v: Vec<DVec3> = Vec::new();
+    for z in [0.0, 1.0] {
+        for &(x, y) in &poly {
+            v.push(DVec3::new(x, y, z));
+        }
+    }
+    let mut f = Vec::new();
+    for i in 0..6 {
+        let j = (i + 1) % 6;
+        f.push([i, j, j + 6]);
+        f.push([i, j + 6, i + 6]);
+    }
+    for [a, b, c] in [[0, 1, 2], [0, 2, 3], [0, 3, 5], [3, 4, 5]] {
+        f.push([a + 6, b + 6, c + 6]);
+        f.push([a, c, b]);
+    }
+    for _ in 0..n {
+        f = subdivide(&mut v, &f);
+    }
+    build(&v, &f)
+}
+
+fn l_block_inside(x: DVec3) -> bool {
+    let z = x.z > 0.0 && x.z < 1.0;
+    let a = x.x > 0.0 && x.x < 2.0 && x.y > 0.0 && x.y < 1.0;
+    let b = x.x > 0.0 && x.x < 1.0 && x.y > 0.0 && x.y < 2.0;
+    z && (a || b)
+}
+
+/// Errors of the coordinates at `x`: (|Σφ − 1|, |Σφ v + Σψ n − x| / diameter).
+fn errors(cage: &Cage3, x: DVec3) -> (f64, f64) {
+    let (mut phi, mut psi) = (vec![0.0; cage.len()], vec![0.0; cage.face_count()]);
+    green3_point(&cage.verts, &cage.faces, x, &mut phi, &mut psi);
+    let normals = cage.normals_of(&cage.verts);
+    let mut y = DVec3::ZERO;
+    for (p, v) in phi.iter().zip(&cage.verts) {
+        y += *p * *v;
+    }
+    for (p, n) in psi.iter().zip(&normals) {
+        y += *p * *n;
+    }
+    assert!(phi.iter().chain(&psi).all(|c| c.is_finite()), "non-finite coordinate at {x:?}");
+    ((phi.iter().sum::<f64>() - 1.0).abs(), (y - x).length() / cage.diameter)
+}
+
+/// Longest edge of face k.
+fn face_size(cage: &Cage3, k: usize) -> f64 {
+    let [a, b, c] = cage.faces[k].map(|i| cage.verts[i]);
+    (b - a).length().max((c - b).length()).max((a - c).length())
+}
+
+/// A point at distance `delta × face size` inside from a random point of a random face.
+fn near_face_point(cage: &Cage3, rng: &mut SplitMix64, delta: f64) -> DVec3 {
+    let normals = cage.normals_of(&cage.verts);
+    loop {
+        let k = (rng.next_u64() % cage.face_count() as u64) as usize;
+        let [a, b, c] = cage.faces[k].map(|i| cage.verts[i]);
+        let (s, t) = (rng.f64().sqrt(), rng.f64());
+        let y = a * (1.0 - s) + b * (s * (1.0 - t)) + c * (s * t);
+        let x = y - normals[k] * (delta * face_size(cage, k));
+        if cage.contains(x) {
+            return x;
+        }
+    }
+}
+
+fn check_cage(name: &str, cage: &Cage3, seed: u64, inside: &dyn Fn(DVec3) -> bool) {
+    let mut rng = SplitMix64(seed);
+    let (lo, hi) = cage.verts.iter().fold((DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)), |(l, h), p| (l.min(*p), h.max(*p)));
+    let mut worst = [(0.0f64, 0.0f64); 4];
+    let mut count = 0;
+    while count < 60 {
+        let x = rng.vec_in(lo, hi);
+        if !cage.contains(x) {
+            continue;
+        }
+        assert!(inside(x), "{name}: contains() disagrees at {x:?} (seed {seed})");
+        count += 1;
+        let (e1, e2) = errors(cage, x);
+        worst[0] = (worst[0].0.max(e1), worst[0].1.max(e2));
+    }
+    for (slot, delta) in [(1, 1e-2), (2, 1e-4), (3, 1e-6)] {
+        for _ in 0..40 {
+            let x = near_face_point(cage, &mut rng, delta);
+            let (e1, e2) = errors(cage, x);
+            worst[slot] = (worst[slot].0.max(e1), worst[slot].1.max(e2));
+        }
+    }
+    println!("{name}: (pou, reproduction) random {:.1e} {:.1e}; 1e-2 {:.1e} {:.1e}; 1e-4 {:.1e} {:.1e}; 1e-6 {:.1e} {:.1e}",
+        worst[0].0, worst[0].1, worst[1].0, worst[1].1, worst[2].0, worst[2].1, worst[3].0, worst[3].1);
+    for (i, label) in ["random", "1e-2", "1e-4", "1e-6"].iter().enumerate() {
+        let tol = if i == 3 { 1e-8 } else { 1e-9 };
+        assert!(worst[i].0 <= tol, "{name}: partition of unity {:.2e} at {label} (seed {seed})", worst[i].0);
+        assert!(worst[i].1 <= tol, "{name}: reproduction {:.2e} at {label} (seed {seed})", worst[i].1);
+    }
+}
+
+// ---------------------------------------------------------------- reproduction
+
+#[test]
+fn cube_partition_of_unity_and_reproduction() {
+    let c = cube(DVec3::new(-0.3, 0.1, 0.2), DVec3::new(0.7, 1.3, 0.9));
+    check_cage("cube", &c, 0x5EED_0001, &|x| x.cmpgt(DVec3::new(-0.3, 0.1, 0.2)).all() && x.cmplt(DVec3::new(0.7, 1.3, 0.9)).all());
+}
+
+#[test]
+fn icosphere_partition_of_unity_and_reproduction() {
+    let c = icosphere(2);
+    check_cage("icosphere", &c, 0x5EED_0002, &|x| x.length() < 1.0);
+}
+
+#[test]
+fn l_block_partition_of_unity_and_reproduction() {
+    let c = l_block(1);
+    check_cage("l-block", &c, 0x5EED_0003, &l_block_inside);
+}
+
+/// Above vertices and edges (along the averaged normals), and inside points lying exactly
+/// in the planes of the reflex faces of the L-block (outside those faces).
+#[test]
+fn special_points() {
+    let c = l_block(1);
+    let normals = c.normals_of(&c.verts);
+    let vf = c.vertex_faces();
+    let mut worst: (f64, f64) = (0.0, 0.0);
+    let mut tried = 0;
+    for delta in [1e-2, 1e-4] {
+        for (i, faces) in vf.iter().enumerate() {
+            let n: DVec3 = faces.iter().map(|&k| normals[k]).sum::<DVec3>().normalize();
+            let x = c.verts[i] - n * (delta * face_size(&c, faces[0]));
+            if c.contains(x) {
+                let e = errors(&c, x);
+                worst = (worst.0.max(e.0), worst.1.max(e.1));
+                tried += 1;
+            }
+        }
+        for (k, f) in c.faces.iter().enumerate() {
+            for s in 0..3 {
+                let (a, b) = (f[s], f[(s + 1) % 3]);
+                let g = c.faces.iter().position(|g| g.contains(&a) && g.contains(&b) && g != f).unwrap();
+                let n = (normals[k] + normals[g]).normalize();
+                let x = 0.5 * (c.verts[a] + c.verts[b]) - n * (delta * face_size(&c, k));
+                if c.contains(x) {
+                    let e = errors(&c, x);
+                    worst = (worst.0.max(e.0), worst.1.max(e.1));
+                    tried += 1;
+                }
+            }
+        }
+    }
+    // Exactly in the planes x = 1 and y = 1 that carry the reflex faces.
+    for &(px, py) in &[(1.0, 0.5), (1.0, 0.999), (0.5, 1.0), (0.2, 1.0), (1.0, 1e-3), (0.999, 1.0)] {
+        for z in [0.5, 1e-3, 0.25, 0.999] {
+            let x = DVec3::new(px, py, z);
+            assert!(c.contains(x));
+            let e = errors(&c, x);
+            worst = (worst.0.max(e.0), worst.1.max(e.1));
+            tried += 1;
+        }
+    }
+    println!("special points: {tried} points, pou {:.1e}, reproduction {:.1e}", worst.0, worst.1);
+    assert!(tried > 300);
+    assert!(worst.0 <= 1e-9 && worst.1 <= 1e-9, "special points: {worst:?}");
+}
+
+/// Outside a closed cage the solid angles cancel: Σφ = 0 (Green coordinates reproduce only
+/// inside; this checks the sign conventions of the solid angle).
+#[test]
+fn outside_sum_is_zero() {
+    let c = icosphere(1);
+    let mut rng = SplitMix64(0x5EED_0004);
+    for _ in 0..20 {
+        let x = rng.unit() * rng.range(1.05, 4.0);
+        let (mut phi, mut psi) = (vec![0.0; c.len()], vec![0.0; c.face_count()]);
+        green3_point(&c.verts, &c.faces, x, &mut phi, &mut psi);
+        let s: f64 = phi.iter().sum();
+        assert!(s.abs() < 1e-12, "Σφ = {s} outside at {x:?} (seed 0x5EED_0004)");
+        assert!(psi.iter().all(|p| *p > 0.0));
+    }
+}
+
+/// A similarity of the cage, applied with the stretch s_k, maps x to s R x + t.
+#[test]
+fn similarity_deformation() {
+    let c = icosphere(1);
+    let (s, axis, angle, t) = (1.7, DVec3::new(1.0, -2.0, 0.5).normalize(), 0.9, DVec3::new(0.3, -1.0, 2.0));
+    let rot = glam::DQuat::from_axis_angle(axis, angle);
+    let def: Vec<DVec3> = c.verts.iter().map(|v| s * (rot * *v) + t).collect();
+    let dn = c.normals_of(&def);
+    let stretch: Vec<f64> = c.faces.iter().map(|f| green3_stretch(f.map(|i| c.verts[i]), f.map(|i| def[i]))).collect();
+    for x in [DVec3::new(0.1, 0.2, -0.3), DVec3::new(0.0, 0.0, 0.9), DVec3::new(-0.5, 0.4, 0.2)] {
+        let (mut phi, mut psi) = (vec![0.0; c.len()], vec![0.0; c.face_count()]);
+        green3_point(&c.verts, &c.faces, x, &mut phi, &mut psi);
+        let mut y = DVec3::ZERO;
+        for i in 0..c.len() {
+            y += phi[i] * def[i];
+        }
+        for k in 0..c.face_count() {
+            y += psi[k] * stretch[k] * dn[k];
+        }
+        let expect = s * (rot * x) + t;
+        assert!((y - expect).length() < 1e-12, "{y:?} vs {expect:?}");
+    }
+}
+
+// ---------------------------------------------------------------- quadrature oracle
+
+/// Brute-force `(1/4π)[∫Γ_0 (n·r)/r³, ∫Γ_1 (n·r)/r³, ∫Γ_2 (n·r)/r³, ∫1/r]` over triangle abc
+/// by recursive 4-way subdivision: a piece is split while x is closer to it than `ETA`
+/// times its diameter, and every leaf gets a `ORDER × ORDER` Gauss–Legendre rule in
+/// collapsed (Duffy) coordinates.
+fn oracle(a: DVec3, b: DVec3, c: DVec3, x: DVec3) -> [f64; 4] {
+    const ETA: f64 = 5.0;
+    const ORDER: usize = 10;
+    let rule = gauss_legendre01(ORDER);
+    let nn = (b - a).cross(c - a);
+    let a2 = nn.length();
+    let n = nn / a2;
+    let v = [a, b, c];
+    let bary = |y: DVec3, j: usize| (v[(j + 2) % 3] - v[(j + 1) % 3]).cross(y - v[(j + 1) % 3]).dot(n) / a2;
+    fn rec(p: [DVec3; 3], x: DVec3, depth: u32, eta: f64, leaf: &dyn Fn([DVec3; 3]) -> [f64; 4], acc: &mut [f64; 4]) {
+        let cen = (p[0] + p[1] + p[2]) / 3.0;
+        let rad = p.iter().map(|q| (*q - cen).length()).fold(0.0, f64::max);
+        if depth > 0 && (x - cen).length() - rad < eta * 2.0 * rad {
+            let m = [0.5 * (p[0] + p[1]), 0.5 * (p[1] + p[2]), 0.5 * (p[2] + p[0])];
+            for q in [[p[0], m[0], m[2]], [m[0], p[1], m[1]], [m[2], m[1], p[2]], [m[0], m[1], m[2]]] {
+                rec(q, x, depth - 1, eta, leaf, acc);
+            }
+        } else {
+            let s = leaf(p);
+            for j in 0..4 {
+                acc[j] += s[j];
+            }
+        }
+    }
+    let leaf = |p: [DVec3; 3]| {
+        let jac = (p[1] - p[0]).cross(p[2] - p[0]).length();
+        let mut s = [0.0; 4];
+        for (u, wu) in rule.0.iter().zip(&rule.1) {
+            for (t, wt) in rule.0.iter().zip(&rule.1) {
+                let y = p[0] + ((p[1] - p[0]) * (1.0 - t) + (p[2] - p[0]) * *t) * *u;
+                let r = y - x;
+                let l = r.length();
+                let w = wu * wt * u * jac;
+                let dl = n.dot(r) / (l * l * l) * w;
+                s[0] += bary(y, 0) * dl;
+                s[1] += bary(y, 1) * dl;
+                s[2] += bary(y, 2) * dl;
+                s[3] += w / l;
+            }
+        }
+        s
+    };
+    let mut acc = [0.0; 4];
+    rec([a, b, c], x, 40, ETA, &leaf, &mut acc);
+    acc.map(|s| s / (4.0 * PI))
+}
+
+#[test]
+fn single_triangles_match_quadrature() {
+    let tris = [
+        [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.2, 0.9, 0.0)],
+        [DVec3::new(0.3, -0.2, 0.5), DVec3::new(1.1, 0.4, 0.1), DVec3::new(-0.4, 0.8, 0.9)],
+        // elongated
+        [DVec3::new(0.0, 0.0, 0.0), DVec3::new(3.0, 0.1, 0.0), DVec3::new(1.5, 0.4, 0.2)],
+    ];
+    let mut worst: f64 = 0.0;
+    let mut checked = 0;
+    for (ti, &[a, b, c]) in tris.iter().enumerate() {
+        let n = (b - a).cross(c - a).normalize();
+        let size = (b - a).length().max((c - b).length()).max((a - c).length());
+        let cen = (a + b + c) / 3.0;
+        let mut pts = Vec::new();
+        for h in [1e-6, 1e-3, 0.3, 5.0] {
+            for sign in [-1.0, 1.0] {
+                let off = n * (sign * h * size);
+                pts.push(cen + off); // above the interior
+                pts.push(a + off); // above a vertex
+                pts.push(0.5 * (b + c) + off); // above an edge
+                pts.push(a + (a - cen) * 0.5 + off); // beyond a vertex
+                pts.push(0.5 * (a + b) + (0.5 * (a + b) - c) * 0.01 + off); // just beyond an edge
+            }
+        }
+        // In the face plane, outside the triangle.
+        for t in [1e-3, 0.1, 2.0] {
+            pts.push(0.5 * (a + b) + (0.5 * (a + b) - c) * t);
+            pts.push(a + (a - cen) * t);
+        }
+        // On the extension of an edge line.
+        pts.push(b + (b - a) * 0.3);
+        for x in pts {
+            let (phi, psi) = green3_triangle(a, b, c, x);
+            let q = oracle(a, b, c, x);
+            let got = [phi[0], phi[1], phi[2], psi];
+            let scale = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for j in 0..4 {
+                let err = (got[j] - q[j]).abs() / scale;
+                worst = worst.max(err);
+                assert!(err < 1e-9, "triangle {ti}, x = {x:?}, component {j}: closed {} vs quadrature {} (rel {err:.2e})", got[j], q[j]);
+            }
+            checked += 1;
+        }
+    }
+    println!("single triangles: {checked} points, worst relative difference to quadrature {worst:.1e}");
+}
+
+// ---------------------------------------------------------------- stretch
+
+fn random_rotation(rng: &mut SplitMix64) -> glam::DQuat {
+    glam::DQuat::from_axis_angle(rng.unit(), rng.range(-PI, PI))
+}
+
+#[test]
+fn stretch_rotation_similarity_shear() {
+    let mut rng = SplitMix64(0x5EED_0005);
+    for case in 0..50 {
+        let rest = [rng.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0)), rng.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0)), rng.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0))];
+        let q = random_rotation(&mut rng);
+        let t = rng.vec_in(DVec3::splat(-5.0), DVec3::splat(5.0));
+        let s = rng.range(0.1, 4.0);
+        let rot = rest.map(|p| q * p + t);
+        let sim = rest.map(|p| s * (q * p) + t);
+        let e1 = (green3_stretch(rest, rot) - 1.0).abs();
+        let e2 = (green3_stretch(rest, sim) - s).abs() / s;
+        assert!(e1 < 1e-12 && e2 < 1e-12, "case {case} (seed 0x5EED_0005): rotation {e1:.2e}, similarity {e2:.2e}");
+        // A reflection is also an isometry of the triangle.
+        let mirrored = rest.map(|p| DVec3::new(-p.x, p.y, p.z));
+        assert!((green3_stretch(rest, mirrored) - 1.0).abs() < 1e-12);
+    }
+    // In-plane shear (1 k; 0 1) and anisotropic stretch diag(σ1, σ2) of a triangle in a
+    // rotated plane: ‖F‖² = 2 + k², resp. σ1² + σ2².
+    let q = glam::DQuat::from_axis_angle(DVec3::new(0.3, 1.0, -0.4).normalize(), 1.1);
+    let rest2 = [DVec3::new(0.1, 0.2, 0.0), DVec3::new(1.3, -0.1, 0.0), DVec3::new(0.4, 0.9, 0.0)];
+    let rest = rest2.map(|p| q * p);
+    for k in [0.0, 0.3, -1.2, 4.0] {
+        let sheared = rest2.map(|p| q * DVec3::new(p.x + k * p.y, p.y, 0.0));
+        let expect = (1.0 + 0.5 * k * k).sqrt();
+        assert!((green3_stretch(rest, sheared) - expect).abs() < 1e-12, "shear {k}");
+    }
+    for (s1, s2) in [(2.0, 0.5), (1.0, 3.0), (0.1, 0.1)] {
+        let stretched = rest2.map(|p| DVec3::new(s1 * p.x, s2 * p.y, 7.0));
+        let expect = (0.5 * (s1 * s1 + s2 * s2)).sqrt();
+        assert!((green3_stretch(rest, stretched) - expect).abs() < 1e-12, "stretch {s1} {s2}");
+    }
+}
