@@ -71,6 +71,14 @@ describe('somigliana deform (2D)', () => {
     }
   });
 
+  it('reads negative indices and v/vt/vn forms in cage faces', () => {
+    write('negcage.obj', 'v 0 0 0\nv 2 0 0\nv 2 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf -4/1/1 -3/1/1 -2//1 -1/1\n');
+    const r = cli('deform', '--mesh', 'mesh.obj', '--cage', 'negcage.obj', '--deformed-cage', 'def.obj', '--out', 'n.obj');
+    expect(r.code, r.err).toBe(0);
+    cli('deform', '--mesh', 'mesh.obj', '--cage', 'cage.obj', '--deformed-cage', 'def.obj', '--out', 'p0.obj');
+    expect(readFileSync(join(dir, 'n.obj'), 'utf8')).toBe(readFileSync(join(dir, 'p0.obj'), 'utf8'));
+  });
+
   it('accepts a closed l polyline as the 2D cage, and a clockwise one with a warning', () => {
     write('lcage.obj', 'v 0 0 0\nv 0 1 0\nv 2 1 0\nv 2 0 0\nl 1 2 3 4 1\n');
     write('ldef.obj', 'v 0 0 0\nv 0 1 0\nv 2.3 1.4 0\nv 2.4 0.3 0\nl 1 2 3 4 1\n');

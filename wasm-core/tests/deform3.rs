@@ -1,0 +1,228 @@
+//! The 3D deformation pipeline (spec §4): the similarity guarantees for every mode, the
+//! swept-volume identity, the Cayley guard, and partition of unity / reproduction on the
+//! project's model cages (public/models).
+
+mod common;
+
+use common::Rng;
+use glam::{DQuat, DVec3};
+use somigliana_core::cage3::Cage3;
+use somigliana_core::coords::somigliana3::{face_kn, recombine, somigliana3_point};
+use somigliana_core::deform::somigliana3::{pose3, swept_volume};
+use somigliana_core::deform::{Bulging, Params};
+use somigliana_core::engine::deform_f64;
+use somigliana_core::kernels::kelvin::rest_traction;
+use somigliana_core::store::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
+
+/// Reads `v` and triangulated `f` records of an OBJ file.
+fn read_obj(path: &str) -> Option<(Vec<f64>, Vec<u32>)> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let (mut v, mut f) = (Vec::new(), Vec::new());
+    for line in text.lines() {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        match t.first() {
+            Some(&"v") => v.extend(t[1..4].iter().map(|x| x.parse::<f64>().unwrap())),
+            Some(&"f") => {
+                let idx: Vec<u32> = t[1..].iter().map(|x| x.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
+                for k in 1..idx.len() - 1 {
+                    f.extend([idx[0], idx[k], idx[k + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    Some((v, f))
+}
+
+fn models_dir() -> String {
+    format!("{}/../public/models", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A box cage subdivided `nx × ny × nz` (a 4:1 bar with the default arguments).
+fn bar_cage() -> Cage3 {
+    let (pos, faces) = read_obj(&format!("{}/bar.cage.obj", models_dir())).expect("public/models/bar.cage.obj");
+    Cage3::new(&pos, &faces).unwrap()
+}
+
+fn cube_cage() -> Cage3 {
+    let p = [0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0., 0., 0., 1., 1., 0., 1., 1., 1., 1., 0., 1., 1.];
+    let f = [0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7];
+    Cage3::new(&p, &f).unwrap()
+}
+
+fn flat(v: &[DVec3]) -> Vec<f64> {
+    v.iter().flat_map(|p| p.to_array()).collect()
+}
+
+fn random_inside(cage: &Cage3, rng: &mut Rng, n: usize) -> Vec<f64> {
+    let (mut lo, mut hi) = (cage.verts[0], cage.verts[0]);
+    for p in &cage.verts {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let mut out = Vec::new();
+    while out.len() < 3 * n {
+        let p = DVec3::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y), rng.range(lo.z, hi.z));
+        if cage.contains(p) && cage.boundary_distance(p) > 1e-3 * cage.diameter {
+            out.extend(p.to_array());
+        }
+    }
+    out
+}
+
+fn deform(cage: &Cage3, pts: &[f64], def: &[DVec3], p: &Params) -> Vec<f64> {
+    let any = AnyCage::D3(cage.clone());
+    let opts = PrecomputeOptions { precision: Precision::F64, ..Default::default() };
+    let coords = precompute(&any, Method::Somigliana, pts, 0..pts.len() / 3, opts, None).unwrap();
+    let mut out = vec![0.0; pts.len()];
+    deform_f64(&any, &coords, &flat(def), p, &mut out).unwrap();
+    out
+}
+
+fn random_quat(rng: &mut Rng) -> DQuat {
+    DQuat::from_xyzw(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize()
+}
+
+#[test]
+fn similarity_guarantees_for_every_mode_seed_0x3d() {
+    let mut rng = Rng(0x3d);
+    for (name, cage) in [("cube", cube_cage()), ("bar", bar_cage())] {
+        let pts = random_inside(&cage, &mut rng, 10);
+        let def: Vec<DVec3> = cage
+            .verts
+            .iter()
+            .map(|v| *v + DVec3::new(rng.range(-0.08, 0.08), rng.range(-0.08, 0.08), rng.range(-0.08, 0.08)) + DVec3::new(0.0, 0.1 * v.x * v.x, 0.0))
+            .collect();
+        for blend in [0.0, 0.5, 1.0] {
+            for bulging in [Bulging::None, Bulging::SolidAngle, Bulging::SweptVolume] {
+                for sigma in [0.0, 1.5] {
+                    for nu in [0.0, 0.3, 0.45] {
+                        let p = Params { nu, blend, bulging, sigma };
+                        let (s, q, t) = (rng.range(0.3, 3.0), random_quat(&mut rng), DVec3::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)));
+                        let sim = |x: DVec3| q * x * s + t;
+                        let tol = 1e-9 * cage.diameter;
+                        let tag = format!("{name} {p:?}");
+                        let rest = deform(&cage, &pts, &cage.verts, &p);
+                        for (a, b) in rest.iter().zip(&pts) {
+                            assert!((a - b).abs() < tol, "{tag}: rest pose moved a point ({a} vs {b})");
+                        }
+                        let simcage: Vec<DVec3> = cage.verts.iter().map(|v| sim(*v)).collect();
+                        let out = deform(&cage, &pts, &simcage, &p);
+                        for i in 0..pts.len() / 3 {
+                            let want = sim(DVec3::from_slice(&pts[3 * i..]));
+                            assert!((DVec3::from_slice(&out[3 * i..]) - want).length() < tol * s, "{tag}: similar cage");
+                        }
+                        let base = deform(&cage, &pts, &def, &p);
+                        let moved: Vec<DVec3> = def.iter().map(|v| sim(*v)).collect();
+                        let out = deform(&cage, &pts, &moved, &p);
+                        for i in 0..pts.len() / 3 {
+                            let want = sim(DVec3::from_slice(&base[3 * i..]));
+                            let got = DVec3::from_slice(&out[3 * i..]);
+                            assert!((got - want).length() < tol * s, "{tag}: equivariance {got:?} vs {want:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn bulging_and_blend_change_the_shape() {
+    let cage = bar_cage();
+    let mut rng = Rng(4);
+    let pts = random_inside(&cage, &mut rng, 20);
+    let (pos, _) = read_obj(&format!("{}/bar.pose-bend.obj", models_dir())).unwrap();
+    let def: Vec<DVec3> = pos.chunks_exact(3).map(DVec3::from_slice).collect();
+    let base = Params { nu: 0.3, blend: 0.5, bulging: Bulging::SweptVolume, sigma: 1.0 };
+    let b = deform(&cage, &pts, &def, &base);
+    for p in [
+        Params { nu: 0.1, ..base },
+        Params { blend: 0.0, ..base },
+        Params { blend: 1.0, ..base },
+        Params { bulging: Bulging::SolidAngle, ..base },
+        Params { bulging: Bulging::None, ..base },
+        Params { sigma: 2.0, ..base },
+    ] {
+        let o = deform(&cage, &pts, &def, &p);
+        let d = o.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert!(d > 1e-4, "{p:?} gave the same shape as {base:?} ({d:e})");
+    }
+}
+
+#[test]
+fn swept_volumes_sum_to_the_volume_change_seed_77() {
+    let mut rng = Rng(77);
+    let cage = bar_cage();
+    for _ in 0..5 {
+        let reg: Vec<DVec3> = cage.verts.iter().map(|v| *v * 1.1 + DVec3::new(0.2, -0.1, 0.3)).collect();
+        let def: Vec<DVec3> = reg.iter().map(|v| *v + DVec3::new(rng.range(-0.1, 0.1), rng.range(-0.1, 0.1), rng.range(-0.1, 0.1))).collect();
+        let sum: f64 = cage.faces.iter().map(|f| swept_volume([reg[f[0]], reg[f[1]], reg[f[2]]], [def[f[0]], def[f[1]], def[f[2]]])).sum();
+        let want = cage.volume_of(&def) - cage.volume_of(&reg);
+        assert!((sum - want).abs() < 1e-12 * cage.volume_of(&reg), "Σ swept {sum} vs Δvol {want}");
+    }
+    // Sign: a triangle pushed outward along its normal sweeps a positive volume A·h.
+    let t = [DVec3::ZERO, DVec3::X, DVec3::Y];
+    let moved = t.map(|p| p + DVec3::Z * 0.25);
+    assert!((swept_volume(t, moved) - 0.5 * 0.25).abs() < 1e-15);
+    assert!((swept_volume(moved, t) + 0.5 * 0.25).abs() < 1e-15);
+}
+
+#[test]
+fn half_turns_stay_finite() {
+    // Relative rotations of 180° are the Cayley map's singularity: no NaN, for every blend.
+    let cage = cube_cage();
+    let c = DVec3::splat(0.5);
+    let half = DQuat::from_axis_angle(DVec3::Z, std::f64::consts::PI);
+    // Rotate the top half by 180° about z (relative to the global fit, some faces turn half-way).
+    let def: Vec<DVec3> = cage.verts.iter().map(|v| if v.z > 0.5 { c + half * (*v - c) } else { *v }).collect();
+    let pts = vec![0.5, 0.5, 0.5, 0.3, 0.6, 0.2];
+    for blend in [0.0, 0.3, 1.0] {
+        let p = Params { blend, sigma: 1.0, ..Params::default() };
+        let pose = pose3(&cage, &def, &p);
+        assert!(pose.face_rotation.iter().chain(&pose.vertex_rotation).all(|q| q.is_finite()), "blend {blend}");
+        let out = deform(&cage, &pts, &def, &p);
+        assert!(out.iter().all(|x| x.is_finite()), "blend {blend}: {out:?}");
+    }
+}
+
+#[test]
+fn model_cages_partition_of_unity_and_reproduction() {
+    let dir = models_dir();
+    let index = std::fs::read_to_string(format!("{dir}/index.json")).expect("public/models/index.json");
+    let names: Vec<String> = index.split("\"name\"").skip(1).map(|s| s.split('"').nth(1).unwrap().to_string()).collect();
+    assert!(names.len() >= 3, "expected at least three models, found {names:?}");
+    for name in names {
+        let (cp, cf) = read_obj(&format!("{dir}/{name}.cage.obj")).unwrap();
+        let cage = Cage3::new(&cp, &cf).unwrap();
+        let (mp, _) = read_obj(&format!("{dir}/{name}.obj")).unwrap();
+        let nv = cage.len();
+        let n0 = cage.normals_of(&cage.verts);
+        // Every 97th mesh vertex, plus the mesh vertex closest to the cage.
+        let mut pts: Vec<DVec3> = mp.chunks_exact(3).step_by(97).map(DVec3::from_slice).collect();
+        let closest = mp.chunks_exact(3).map(DVec3::from_slice).min_by(|a, b| cage.boundary_distance(*a).total_cmp(&cage.boundary_distance(*b))).unwrap();
+        pts.push(closest);
+        for nu in [0.0, 0.3, 0.45] {
+            let cd = rest_traction(3, nu);
+            let (mut worst_pou, mut worst_rep) = (0.0f64, 0.0f64);
+            for x in &pts {
+                let (mut v, mut f) = (vec![0.0; 9 * nv], vec![0.0; 4 * cage.faces.len()]);
+                somigliana3_point(&cage.verts, &cage.faces, *x, &mut v, &mut f);
+                let mut sum = glam::DMat3::ZERO;
+                let mut rep = DVec3::ZERO;
+                for i in 0..nv {
+                    let t = recombine(&v[9 * i..9 * i + 9], nu);
+                    sum += t;
+                    rep += t * cage.verts[i];
+                }
+                for k in 0..cage.faces.len() {
+                    rep += face_kn(&f[4 * k..4 * k + 4], n0[k], nu) * cd;
+                }
+                worst_pou = worst_pou.max((sum - glam::DMat3::IDENTITY).to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs())));
+                worst_rep = worst_rep.max((rep - *x).length());
+            }
+            assert!(worst_pou <= 1e-6, "{name} ν {nu}: partition of unity error {worst_pou:e}");
+            assert!(worst_rep <= 1e-6 * cage.diameter, "{name} ν {nu}: reproduction error {worst_rep:e}");
+        }
+    }
+}
