@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // `npm test`: builds what is stale, then runs every suite — the native Rust tests
-// (cargo test), the TypeScript API and CLI through the real wasm in Node (vitest), and the
+// (cargo test) after the lints (clippy -D warnings, tsc --noEmit), the TypeScript API and CLI through the real wasm in Node (vitest), and the
 // browser tests in headless Chromium — and prints one closing line with the totals.
 import { spawn } from 'node:child_process';
 import { dirname, join } from 'node:path';
@@ -47,6 +47,7 @@ const plainCount = (t) => {
 
 const steps = [
   ['build', process.execPath, [join(root, 'scripts', 'build.mjs')], () => ({ passed: 0, failed: 0 })],
+  ['lint', 'sh', ['-c', 'cargo clippy --quiet --manifest-path wasm-core/Cargo.toml --all-targets -- -D warnings && node_modules/.bin/tsc --noEmit -p tsconfig.json'], () => ({ passed: 0, failed: 0 })],
   ['rust', 'cargo', ['test', '--manifest-path', join(root, 'wasm-core', 'Cargo.toml')], cargoCount],
   ['vitest', join(root, 'node_modules', '.bin', 'vitest'), ['run'], vitestCount],
   ['browser', process.execPath, [join(root, 'tests', 'browser', 'run.mjs')], plainCount],

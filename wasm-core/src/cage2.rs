@@ -60,7 +60,7 @@ fn segments_intersect(p1: DVec2, p2: DVec2, q1: DVec2, q2: DVec2) -> bool {
 
 /// Reads a flat `[x0, y0, x1, y1, …]` array into points, checking length and finiteness.
 pub fn read_points2(positions: &[f64]) -> Result<Vec<DVec2>, CageError> {
-    if positions.len() % 2 != 0 {
+    if !positions.len().is_multiple_of(2) {
         return Err(CageError::BadLength { what: "2D cage positions", len: positions.len(), multiple: 2 });
     }
     let v: Vec<DVec2> = positions.chunks_exact(2).map(|c| DVec2::new(c[0], c[1])).collect();

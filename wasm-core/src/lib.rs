@@ -15,6 +15,10 @@
 //! cage and parameters give per-frame coefficients ([`deform`]), and each deformed point is
 //! a small dot product of its stored coordinates with those coefficients.
 
+// Index loops mirror the formulas (sums over vertices, faces and matrix entries); the
+// iterator rewrites clippy suggests make them harder to check against the paper.
+#![allow(clippy::needless_range_loop)]
+
 pub mod cage2;
 pub mod cage3;
 pub mod coords;

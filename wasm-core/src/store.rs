@@ -328,6 +328,11 @@ pub trait StoreScalar: Copy + Default + std::ops::Mul<Output = Self> + std::ops:
     fn blocks_kernel(_row: &[Self], _coef_cm: &[Self], _n: usize, _frame: &Frame, _acc: &mut [f64; 12]) -> bool {
         false
     }
+    /// The block kernel for two rows at once (no-solve frames), if there is one.
+    #[inline(always)]
+    fn blocks_kernel_pair(_r0: &[Self], _r1: &[Self], _coef_cm: &[Self], _n: usize, _frame: &Frame, _a0: &mut [f64; 12], _a1: &mut [f64; 12]) -> bool {
+        false
+    }
 }
 impl StoreScalar for f32 {
     fn to_f64(self) -> f64 {
@@ -365,6 +370,42 @@ impl StoreScalar for f32 {
                             }
                         }
                         g += k;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    #[inline(always)]
+    fn blocks_kernel_pair(r0: &[f32], r1: &[f32], coef_cm: &[f32], n: usize, frame: &Frame, a0: &mut [f64; 12], a1: &mut [f64; 12]) -> bool {
+        if !lanes::ENABLED || frame.width > 3 {
+            return false;
+        }
+        a0[..frame.width].fill(0.0);
+        a1[..frame.width].fill(0.0);
+        for b in &frame.block_plan {
+            let (x, y) = (&r0[b.start..b.start + b.len], &r1[b.start..b.start + b.len]);
+            let col = |w: usize| &coef_cm[w * n + b.start..w * n + b.start + b.len];
+            let c = &b.cols;
+            match b.count {
+                1 => {
+                    let (p, q) = lanes::fused_pair::<1>(x, y, [col(c[0])]);
+                    a0[c[0]] += p[0];
+                    a1[c[0]] += q[0];
+                }
+                2 => {
+                    let (p, q) = lanes::fused_pair::<2>(x, y, [col(c[0]), col(c[1])]);
+                    for k in 0..2 {
+                        a0[c[k]] += p[k];
+                        a1[c[k]] += q[k];
+                    }
+                }
+                _ => {
+                    let (p, q) = lanes::fused_pair::<3>(x, y, [col(c[0]), col(c[1]), col(c[2])]);
+                    for k in 0..3 {
+                        a0[c[k]] += p[k];
+                        a1[c[k]] += q[k];
                     }
                 }
             }
@@ -444,7 +485,19 @@ fn apply_rows<S: StoreScalar, O: OutScalar>(data: &[S], coef_cm: &[S], n: usize,
     let d = frame.dim;
     let count = out.len() / d;
     let mut acc = [0.0f64; 12];
-    for i in 0..count {
+    let mut acc1 = [0.0f64; 12];
+    let mut first = 0;
+    // Two points at a time where the kernel exists (each coefficient load serves both).
+    while first + 1 < count {
+        let (r0, r1) = (&data[first * n..(first + 1) * n], &data[(first + 1) * n..(first + 2) * n]);
+        if !S::blocks_kernel_pair(r0, r1, coef_cm, n, frame, &mut acc, &mut acc1) {
+            break;
+        }
+        finish_point(&acc[..frame.width], frame, &mut out[first * d..(first + 1) * d]);
+        finish_point(&acc1[..frame.width], frame, &mut out[(first + 1) * d..(first + 2) * d]);
+        first += 2;
+    }
+    for i in first..count {
         let row = &data[i * n..(i + 1) * n];
         if S::blocks_kernel(row, coef_cm, n, frame, &mut acc) {
         } else if frame.dense {
@@ -531,6 +584,44 @@ mod lanes {
         }
     }
     pub use imp::*;
+
+    /// The same for two rows at once: each coefficient load feeds both rows.
+    #[inline(always)]
+    pub fn fused_pair<const G: usize>(x: &[f32], y: &[f32], cols: [&[f32]; G]) -> ([f64; G], [f64; G]) {
+        let n = x.len();
+        assert!(y.len() >= n);
+        for c in &cols {
+            assert!(c.len() >= n);
+        }
+        let mut ax = [zero(); G];
+        let mut ay = [zero(); G];
+        let n4 = n / 4 * 4;
+        let mut j = 0;
+        while j < n4 {
+            // SAFETY: j + 4 <= n, and y and every column have at least n elements.
+            unsafe {
+                let xv = load(x.as_ptr().add(j));
+                let yv = load(y.as_ptr().add(j));
+                for g in 0..G {
+                    let c = load(cols[g].as_ptr().add(j));
+                    ax[g] = madd(ax[g], xv, c);
+                    ay[g] = madd(ay[g], yv, c);
+                }
+            }
+            j += 4;
+        }
+        let (mut ox, mut oy) = ([0.0f64; G], [0.0f64; G]);
+        for g in 0..G {
+            let (mut tx, mut ty) = (hsum(ax[g]), hsum(ay[g]));
+            for i in n4..n {
+                tx += (x[i] * cols[g][i]) as f64;
+                ty += (y[i] * cols[g][i]) as f64;
+            }
+            ox[g] = tx;
+            oy[g] = ty;
+        }
+        (ox, oy)
+    }
 
     /// `G` dot products of `x` with `cols[g]` in one pass over `x` (each load of `x` feeds
     /// `G` multiply-adds), 8 floats per step.
@@ -942,7 +1033,7 @@ pub struct Precompute {
 /// only inside) strictly inside the cage. Point indices in messages are `offset + i`.
 pub fn check_points(cage: &AnyCage, method: Method, points: &[f64], offset: usize) -> Result<(), Error> {
     let d = cage.dim();
-    if points.len() % d != 0 {
+    if !points.len().is_multiple_of(d) {
         return Err(Error::BadPoints {
             message: format!("point array has length {}, which is not a multiple of {d}", points.len()),
         });
@@ -980,7 +1071,7 @@ impl Precompute {
         options: PrecomputeOptions,
     ) -> Result<Precompute, Error> {
         let d = cage.dim();
-        if points.len() % d != 0 {
+        if !points.len().is_multiple_of(d) {
             return Err(Error::BadPoints {
                 message: format!("point array has length {}, which is not a multiple of {d}", points.len()),
             });

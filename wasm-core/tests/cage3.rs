@@ -1,6 +1,8 @@
 //! Validated 3D cages: every `CageError` variant through `Cage3::new` (messages naming the
 //! element), flipping of inside-out cages, geometry queries, winding number and `contains`.
 
+#![allow(clippy::needless_range_loop)]
+
 use glam::DVec3;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::error::CageError;

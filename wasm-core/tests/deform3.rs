@@ -2,6 +2,8 @@
 //! swept-volume identity, the Cayley guard, and partition of unity / reproduction on the
 //! project's model cages (public/models).
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::Rng;

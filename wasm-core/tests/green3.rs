@@ -4,6 +4,8 @@
 //!
 //! Random cases are named by their seed in the assert messages (splitmix64, below).
 
+#![allow(clippy::needless_range_loop)]
+
 use glam::DVec3;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::coords::green3::{green3_point, green3_stretch, green3_triangle};
@@ -204,7 +206,8 @@ fn check_cage(name: &str, cage: &Cage3, seed: u64, inside: &dyn Fn(DVec3) -> boo
     println!("{name}: (pou, reproduction) random {:.1e} {:.1e}; 1e-2 {:.1e} {:.1e}; 1e-4 {:.1e} {:.1e}; 1e-6 {:.1e} {:.1e}",
         worst[0].0, worst[0].1, worst[1].0, worst[1].1, worst[2].0, worst[2].1, worst[3].0, worst[3].1);
     for (i, label) in ["random", "1e-2", "1e-4", "1e-6"].iter().enumerate() {
-        let tol = if i == 3 { 1e-8 } else { 1e-9 };
+        // The spec asks for 1e-9 at 1e-4 of the face size; the closed form reaches ~1e-14.
+        let tol = 1e-12;
         assert!(worst[i].0 <= tol, "{name}: partition of unity {:.2e} at {label} (seed {seed})", worst[i].0);
         assert!(worst[i].1 <= tol, "{name}: reproduction {:.2e} at {label} (seed {seed})", worst[i].1);
     }
@@ -275,7 +278,7 @@ fn special_points() {
     }
     println!("special points: {tried} points, pou {:.1e}, reproduction {:.1e}", worst.0, worst.1);
     assert!(tried > 300);
-    assert!(worst.0 <= 1e-9 && worst.1 <= 1e-9, "special points: {worst:?}");
+    assert!(worst.0 <= 1e-11 && worst.1 <= 1e-11, "special points: {worst:?}");
 }
 
 /// Outside a closed cage the solid angles cancel: Σφ = 0 (Green coordinates reproduce only

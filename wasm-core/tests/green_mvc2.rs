@@ -1,6 +1,8 @@
 //! 2D Green and mean value coordinates: reproduction of linear functions, partition of
 //! unity near the cage, Green's closed form against quadrature, MVC outside the cage.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::{flat2, interior_points, polygons, Rng};

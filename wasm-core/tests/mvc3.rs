@@ -4,6 +4,8 @@
 //!
 //! Random cases are named by their seed in the assert messages (splitmix64, below).
 
+#![allow(clippy::needless_range_loop)]
+
 use glam::DVec3;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::coords::mvc3::mvc3_point;

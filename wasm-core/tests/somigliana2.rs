@@ -2,6 +2,8 @@
 //! (partition of unity, reproduction), ν-free recombination, and the deformation's
 //! similarity guarantees.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::{flat2, interior_points, polygons, Rng};
@@ -101,7 +103,7 @@ fn closed_form_matches_adaptive_quadrature_seed_11() {
             somigliana2_point(&cage, x, &mut v, &mut f);
             let (qv, qf) = quad_coords(&cage, x);
             // Relative to the magnitude of each family of numbers at this point.
-            for (fam, (a, b)) in [(&v, &qv), (&f, &qf)].iter().map(|(a, b)| (*a, *b)).enumerate().map(|(i, p)| (i, p)) {
+            for (fam, (a, b)) in [(&v, &qv), (&f, &qf)].iter().map(|(a, b)| (*a, *b)).enumerate() {
                 let stride = if fam == 0 { 4 } else { 3 };
                 for j in 0..stride {
                     let comp_a: Vec<f64> = a.iter().skip(j).step_by(stride).copied().collect();

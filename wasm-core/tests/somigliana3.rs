@@ -6,6 +6,8 @@
 //! Distances of test points are given as multiples δ of the *local face size*, the
 //! longest edge of the face (or of the faces) the point is placed next to.
 
+#![allow(clippy::needless_range_loop)]
+
 use glam::{DMat3, DQuat, DVec3};
 use somigliana_core::coords::somigliana3::{
     face_kn, recombine, somigliana3_point, FACE_STRIDE, VERTEX_STRIDE,

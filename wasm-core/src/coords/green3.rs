@@ -35,9 +35,18 @@
 //! points above edges or vertices and points in the plane of a face outside it (`h = 0`);
 //! only points on the cage itself are singular.
 //!
+//! # Accuracy
+//! Measured by the tests (f64): partition of unity and linear reproduction (relative to the
+//! cage diameter) within `2e-14` at random interior points and at `1e-2 … 1e-6` of the face
+//! size from a face, and within `3e-13` at `1e-4` of the face size above edges and vertices
+//! and in the planes of faces outside them; single triangles agree with brute-force
+//! quadrature to `4e-11` relative. Within a distance `δ` of an edge the solid angle changes by
+//! `O(1)`, and its computed value carries an error of about `1e-16 · size/δ` (the
+//! sensitivity to rounding of the inputs); that is what limits the accuracy next to edges.
+//!
 //! # References
 //! - Y. Lipman, D. Levin, D. Cohen-Or, *Green Coordinates*, ACM Transactions on Graphics
-//!   27(3) (SIGGRAPH 2008), article 78.
+//!   27(3) (SIGGRAPH 2008).
 //! - A. van Oosterom, J. Strackee, *The solid angle of a plane triangle*, IEEE Trans. Biomed.
 //!   Eng. BME-30(2), 1983.
 

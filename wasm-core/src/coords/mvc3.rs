@@ -9,7 +9,7 @@
 //! reduce to linear interpolation on the cage (barycentric on a face, linear on an edge,
 //! `δ_ij` at a vertex).
 //!
-//! # Per face (Ju, Schaefer, Warren 2005, §3.3, in vector form)
+//! # Per face (Ju, Schaefer, Warren 2005, in vector form)
 //! With `u_j = (v_j − x)/d_j`, `θ_j` the arc opposite corner `j`, `q_j = u_{j+1} × u_{j+2}`
 //! (`|q_j| = sin θ_j`) and `det = u_0·q_0`, the mean vector of the spherical triangle is
 //! `m = ½ Σ_j θ_j q_j/|q_j|` and `w_j += (m·q_j)/(det d_j)`. This is the paper's
@@ -34,7 +34,7 @@
 //!
 //! # References
 //! T. Ju, S. Schaefer, J. Warren, *Mean value coordinates for closed triangular meshes*,
-//! ACM Transactions on Graphics 24(3) (SIGGRAPH 2005), 561–566.
+//! ACM Transactions on Graphics 24(3) (SIGGRAPH 2005).
 
 use glam::DVec3;
 

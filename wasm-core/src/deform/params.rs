@@ -88,7 +88,7 @@ impl Params {
 
 /// Checks ν ∈ [0, 0.5).
 pub fn check_nu(nu: f64) -> Result<(), Error> {
-    if nu >= 0.0 && nu < 0.5 {
+    if (0.0..0.5).contains(&nu) {
         Ok(())
     } else {
         Err(Error::InvalidParameter { name: "nu", value: nu, range: "[0, 0.5)" })

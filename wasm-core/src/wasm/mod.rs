@@ -90,7 +90,7 @@ impl RawCage {
     /// For each point (flat, `dim` per point): 1 if strictly inside the cage, else 0.
     pub fn inside(&self, points: &[f64]) -> Result<Vec<u8>, JsError> {
         let d = self.cage.dim();
-        if points.len() % d != 0 {
+        if !points.len().is_multiple_of(d) {
             return Err(js_err(Error::BadPoints {
                 message: format!("point array has length {}, which is not a multiple of {d}", points.len()),
             }));
@@ -139,7 +139,7 @@ impl RawPrecompute {
     ) -> Result<RawPrecompute, JsError> {
         let m = Method::from_code(method).map_err(js_err)?;
         let precision = precision_of(precision_bytes).map_err(js_err)?;
-        if !(memory_limit > 0.0) {
+        if memory_limit.is_nan() || memory_limit <= 0.0 {
             return Err(js_err(Error::InvalidParameter { name: "memoryLimit", value: memory_limit, range: "> 0 bytes" }));
         }
         let opts = PrecomputeOptions { precision, memory_limit: memory_limit.min(u64::MAX as f64) as u64 };
