@@ -8,10 +8,10 @@
 // Prints one line per check and, last, `N passed, M failed`; exits 1 on any failure.
 // Screenshots go to test-results/ for inspection.
 import { spawn } from 'node:child_process';
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, writeFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 import { inflateSync } from 'node:zlib';
 import { chromium } from 'playwright-core';
 
@@ -356,7 +356,20 @@ async function main() {
         });
       });
     }
-    if (vite && browser) await testPage2d(browser, vite.url);
+    if (vite && browser) {
+      await testPage2d(browser, vite.url);
+      // Further page suites: each tests/browser/suites/*.mjs exports a default
+      // async (browser, baseUrl, kit) => void that reports through kit.check.
+      const dir = join(root, 'tests', 'browser', 'suites');
+      const kit = { check, assert, sleep, shots, root, decodePng, colourStats, pixelDiff, twoFrames, CANVAS_ONLY };
+      const files = existsSync(dir) ? readdirSync(dir).filter((f) => f.endsWith('.mjs')).sort() : [];
+      for (const f of files) {
+        const suite = await import(pathToFileURL(join(dir, f)).href);
+        await check(`${f}: suite loads and runs`, async () => {
+          await suite.default(browser, vite.url, kit);
+        });
+      }
+    }
   } finally {
     const viteLog = vite?.output();
     await stopAll();
