@@ -12,8 +12,9 @@ const demo = resolve(repo, 'web/demo');
 
 /** The demo pages: the name of the built chunk → its HTML file. Add a page here. */
 const pages: Record<string, string> = {
-  index: resolve(demo, 'index.html'),
-  // '2d': resolve(demo, '2d.html'),
+  index: resolve(demo, 'index.html'), // the 3D editor (the page people see first)
+  '2d': resolve(demo, '2d.html'), // the minimal 2D page
+  teach: resolve(demo, 'teach.html'), // the 2D teaching tool
 };
 
 export default defineConfig({

@@ -227,7 +227,7 @@ async function testPage2d(browser, baseUrl) {
   let dragged = { sum: NaN, handles: [], image: null };
 
   await check('2d: the page loads, draws and sets __somigliana.ready with no console or page errors', async () => {
-    await page.goto(baseUrl, { waitUntil: 'load' });
+    await page.goto(new URL('2d.html', baseUrl).href, { waitUntil: 'load' });
     await page.waitForFunction(() => window.__somigliana?.ready === true, null, { timeout: 20_000 });
     await settle();
     assert((await page.title()) === 'Somigliana — 2D', `title is '${await page.title()}'`);
