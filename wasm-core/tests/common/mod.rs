@@ -1,6 +1,8 @@
 //! Shared helpers of the native tests: a seeded RNG and 2D test polygons.
 #![allow(dead_code)]
 
+pub mod shapes3;
+
 use glam::DVec2;
 use somigliana_core::cage2::Cage2;
 
@@ -19,9 +21,27 @@ impl Rng {
     pub fn f(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
+    /// Uniform in [0, 1) (alias of `f`).
+    pub fn f64(&mut self) -> f64 {
+        self.f()
+    }
     /// Uniform in [a, b).
     pub fn range(&mut self, a: f64, b: f64) -> f64 {
         a + (b - a) * self.f()
+    }
+    /// Uniform in the box [lo, hi).
+    pub fn vec_in(&mut self, lo: glam::DVec3, hi: glam::DVec3) -> glam::DVec3 {
+        glam::DVec3::new(self.range(lo.x, hi.x), self.range(lo.y, hi.y), self.range(lo.z, hi.z))
+    }
+    /// A random unit vector.
+    pub fn unit(&mut self) -> glam::DVec3 {
+        loop {
+            let v = self.vec_in(glam::DVec3::splat(-1.0), glam::DVec3::splat(1.0));
+            let l = v.length();
+            if l > 0.1 && l <= 1.0 {
+                return v / l;
+            }
+        }
     }
 }
 
