@@ -165,7 +165,13 @@ async function main() {
   if (dim === 2 && defObj.dim !== 2) throw new Error(`${o.deformed}: a deformed 2D cage must have z = 0 for every vertex`);
   const deformed = reorder(lib.objPositions(defObj, dim), c.order, dim);
   const points = lib.objPositions(mesh, dim);
-  const cage = dim === 2 ? lib.Cage.polygon(c.positions) : lib.Cage.mesh(c.positions, c.faces);
+  let cage;
+  try {
+    cage = dim === 2 ? lib.Cage.polygon(c.positions) : lib.Cage.mesh(c.positions, c.faces);
+  } catch (e) {
+    const where = dim === 2 ? '0-based vertex indices in boundary order' : '0-based vertex indices; faces counted after splitting polygons into triangles';
+    throw new Error(`${o.cage}: ${String(e.message).replace(/^Cage\.\w+: /, '')} (${where})`);
+  }
   for (const w of cage.warnings) process.stderr.write(`somigliana: warning: ${o.cage}: ${w}\n`);
   const t0 = performance.now();
   const deformer = lib.CageDeformer.create(cage, points, {

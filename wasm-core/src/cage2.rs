@@ -20,11 +20,12 @@ pub struct Cage2 {
     pub diameter: f64,
 }
 
-/// Outward unit normal of the edge `a -> b` of a counter-clockwise polygon.
+/// Outward unit normal of the edge `a -> b` of a counter-clockwise polygon (zero for a
+/// collapsed edge of a deformed cage, so that it contributes nothing instead of NaN).
 #[inline]
 pub fn edge_normal(a: DVec2, b: DVec2) -> DVec2 {
     let e = b - a;
-    DVec2::new(e.y, -e.x) / e.length()
+    DVec2::new(e.y, -e.x).normalize_or_zero()
 }
 
 /// Twice the signed area of the polygon (positive when counter-clockwise).

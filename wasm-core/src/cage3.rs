@@ -318,7 +318,9 @@ impl Cage3 {
     /// Unit outward normals `normalize((b − a) × (c − a))` of the cage with positions `v`
     /// and this connectivity (`v.len()` must equal [`Cage3::len`]).
     pub fn normals_of(&self, v: &[DVec3]) -> Vec<DVec3> {
-        self.faces.iter().map(|&[a, b, c]| (v[b] - v[a]).cross(v[c] - v[a]).normalize()).collect()
+        // A deformed face may collapse (a vertex dragged onto another): its normal is then
+        // zero, so it contributes nothing instead of NaN.
+        self.faces.iter().map(|&[a, b, c]| (v[b] - v[a]).cross(v[c] - v[a]).normalize_or_zero()).collect()
     }
 
     /// Face areas of the cage with positions `v` and this connectivity.

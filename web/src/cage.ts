@@ -1,5 +1,5 @@
 import { RawCage } from '../pkg/somigliana_core.js';
-import { guard } from './errors.js';
+import { CageError, guard } from './errors.js';
 import { assertReady } from './wasm.js';
 
 /**
@@ -47,6 +47,17 @@ export class Cage {
   static mesh(positions: ArrayLike<number>, faces: ArrayLike<number>): Cage {
     assertReady('Cage.mesh');
     const p = Float64Array.from(positions);
+    // Uint32Array.from would silently turn NaN, fractions or out-of-range values into other
+    // indices: refuse them here, naming the face.
+    for (let i = 0; i < faces.length; i++) {
+      const v = faces[i];
+      if (!Number.isInteger(v) || v < 0 || v > 0xffffffff) {
+        throw new CageError(
+          'index-out-of-range',
+          `Cage.mesh: cage face ${Math.floor(i / 3)} has index ${v}, which is not a vertex index (a whole number from 0)`,
+        );
+      }
+    }
     const f = Uint32Array.from(faces as ArrayLike<number>);
     return new Cage(guard('Cage.mesh', () => RawCage.new3(p, f)), p);
   }
@@ -77,6 +88,11 @@ export class Cage {
   dispose(): void {
     this.raw?.free();
     this.raw = null;
+  }
+
+  /** Same as `dispose()`. */
+  free(): void {
+    this.dispose();
   }
 
   [Symbol.dispose](): void {

@@ -42,16 +42,19 @@ pub struct Pose3 {
 }
 
 /// Orthonormal frame `(e₁, e₂, e₃)` of face `(a, b, c)`: `e₁` along `b − a`, `e₃` the normal.
-pub fn face_frame(a: DVec3, b: DVec3, c: DVec3) -> DMat3 {
-    let e1 = (b - a).normalize();
-    let e3 = (b - a).cross(c - a).normalize();
+/// `None` for a collapsed face (possible in a deformed cage).
+pub fn face_frame(a: DVec3, b: DVec3, c: DVec3) -> Option<DMat3> {
+    let e1 = (b - a).try_normalize()?;
+    let e3 = (b - a).cross(c - a).try_normalize()?;
     let e2 = e3.cross(e1);
-    DMat3::from_cols(e1, e2, e3)
+    Some(DMat3::from_cols(e1, e2, e3))
 }
 
 /// Tangential deformation gradient of a face: returns `(‖F‖²_F, A/A⁰)`.
 pub fn face_gradient(rest: [DVec3; 3], def: [DVec3; 3]) -> (f64, f64) {
-    let fr = face_frame(rest[0], rest[1], rest[2]);
+    let Some(fr) = face_frame(rest[0], rest[1], rest[2]) else {
+        return (0.0, 0.0);
+    };
     let (u, v) = (rest[1] - rest[0], rest[2] - rest[0]);
     // Rest edges in the rest frame: P⁰ = [[u·e1, v·e1], [u·e2, v·e2]].
     let (p00, p01, p10, p11) = (u.dot(fr.x_axis), v.dot(fr.x_axis), u.dot(fr.y_axis), v.dot(fr.y_axis));
@@ -127,8 +130,10 @@ pub fn pose3(cage: &Cage3, def: &[DVec3], p: &Params) -> Pose3 {
             if beta == 0.0 {
                 return rot;
             }
-            let f0 = face_frame(rest[f[0]], rest[f[1]], rest[f[2]]);
-            let f1 = face_frame(def[f[0]], def[f[1]], def[f[2]]);
+            // A collapsed deformed face has no frame: it follows the global rotation.
+            let (Some(f0), Some(f1)) = (face_frame(rest[f[0]], rest[f[1]], rest[f[2]]), face_frame(def[f[0]], def[f[1]], def[f[2]])) else {
+                return rot;
+            };
             let local = quat_w_positive(f1 * f0.transpose());
             (rot * cayley_blend(rot.conjugate() * local, beta)).normalize()
         })
