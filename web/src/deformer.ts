@@ -93,9 +93,21 @@ export class DeformFrame {
     this.raw?.free();
     this.raw = null;
   }
+  /** Same as `dispose()`. */
+  free(): void {
+    this.dispose();
+  }
   [Symbol.dispose](): void {
     this.dispose();
   }
+}
+
+type DeformerCtor = new (raw: RawCoordinates, method: Method, cage: Cage) => CageDeformer;
+
+/** The class a static factory was called on (a subclass builds instances of itself). */
+function ctor(self: unknown): DeformerCtor {
+  const ok = self === CageDeformer || (typeof self === 'function' && self.prototype instanceof CageDeformer);
+  return (ok ? self : CageDeformer) as unknown as DeformerCtor;
 }
 
 /**
@@ -116,7 +128,8 @@ export class CageDeformer {
   readonly cageVertices: number;
   private raw: RawCoordinates | null;
 
-  private constructor(raw: RawCoordinates, method: Method, cage: Cage) {
+  /** @internal Use `create` or `compute` (or a named subclass such as `SomiglianaDeformer3D`). */
+  protected constructor(raw: RawCoordinates, method: Method, cage: Cage) {
     this.raw = raw;
     this.method = method;
     this.dim = cage.dim;
@@ -129,7 +142,7 @@ export class CageDeformer {
     const job = startJob(cage, points, options, C);
     try {
       guard(C, () => job.step(0xffffffff));
-      return new CageDeformer(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
+      return new (ctor(this))(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
     } finally {
       job.free();
     }
@@ -151,7 +164,7 @@ export class CageDeformer {
         if (left === 0) break;
         await new Promise((r) => setTimeout(r, 0));
       }
-      return new CageDeformer(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
+      return new (ctor(this))(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
     } finally {
       job.free();
     }
@@ -248,6 +261,11 @@ export class CageDeformer {
   dispose(): void {
     this.raw?.free();
     this.raw = null;
+  }
+
+  /** Same as `dispose()`. */
+  free(): void {
+    this.dispose();
   }
 
   [Symbol.dispose](): void {

@@ -1,0 +1,260 @@
+/**
+ * `DeformerPool`: the precompute and the deformation off the main thread. The points are cut
+ * into contiguous shards, one per Web Worker; each worker loads its own wasm instance and holds
+ * the `CageDeformer` of its shard (see worker.ts for the message protocol).
+ *
+ * ```ts
+ * const pool = await DeformerPool.create({ positions, faces }, meshPositions, {
+ *   method: 'somigliana', onProgress: (done, total) => bar.value = done / total, signal,
+ * });
+ * const moved = await pool.deform(deformedCage, { nu: 0.3, blend: 0.5 }); // all points, in order
+ * pool.dispose();
+ * ```
+ *
+ * Who frees what: every worker owns its wasm instance, cage and coordinates; `dispose()` asks them
+ * to free those and terminates the workers (which releases the instances whatever state they are
+ * in). A cancelled or failed `create` terminates its workers itself. The arrays that `deform`
+ * returns are ordinary JavaScript memory, owned by the caller. Nothing here needs `Cage.dispose`
+ * from the caller: a `Cage` passed in is only read (its positions and oriented faces).
+ * @module
+ */
+import { Cage } from './cage.js';
+import { CageError, SomiglianaError } from './errors.js';
+import type { DeformParams, Method } from './deformer.js';
+import { wasmUrl } from './wasm.js';
+import type { WorkerError, WorkerReply, WorkerRequest, WorkerStart } from './worker.js';
+
+/** Options of `DeformerPool.create`. */
+export interface PoolOptions {
+  /** @default 'somigliana' */
+  method?: Method;
+  /** Number of workers. @default min(navigator.hardwareConcurrency, 8), and at most one per 64 points */
+  workers?: number;
+  /** Called with (done, total) points over all shards as the precompute advances. */
+  onProgress?: (done: number, total: number) => void;
+  /** Aborting it terminates the workers and rejects with a `SomiglianaError` of code `cancelled`. */
+  signal?: AbortSignal;
+  /** Storage of the coordinates. @default 'f32' */
+  precision?: 'f32' | 'f64';
+  /** Per worker (each holds one shard). @default 1.5e9 */
+  memoryLimit?: number;
+  /** Points per step between progress reports. @default 256 */
+  chunk?: number;
+  /**
+   * The wasm core for the workers: a compiled module (shared by all workers, compiled once), its
+   * bytes or its URL. @default the library's `.wasm`, compiled once per page and cached
+   */
+  wasm?: WebAssembly.Module | ArrayBuffer | URL | string;
+}
+
+/** A cage as flat arrays: xyz per vertex, 3 indices per triangle. */
+export interface CageArrays {
+  positions: ArrayLike<number>;
+  faces: ArrayLike<number>;
+}
+
+let defaultModule: Promise<WebAssembly.Module> | null = null;
+
+/** The library's wasm compiled once for all pools of the page. */
+function compiledCore(): Promise<WebAssembly.Module> {
+  if (!defaultModule) {
+    defaultModule = (async () => {
+      const res = await fetch(wasmUrl);
+      if (!res.ok) throw new SomiglianaError('wasm-load', `DeformerPool: could not fetch ${wasmUrl.href} (HTTP ${res.status})`);
+      return WebAssembly.compile(await res.arrayBuffer());
+    })();
+    defaultModule.catch(() => (defaultModule = null));
+  }
+  return defaultModule;
+}
+
+function revive(e: WorkerError): Error {
+  if (e.name === 'CageError' && e.code) return new CageError(e.code, e.message);
+  if (e.code) return new SomiglianaError(e.code, e.message);
+  const err = new Error(e.message);
+  err.name = e.name;
+  return err;
+}
+
+interface Pending {
+  out: Float32Array;
+  left: number;
+  resolve: (out: Float32Array) => void;
+  reject: (e: Error) => void;
+  failed: boolean;
+}
+
+interface Shard {
+  worker: Worker;
+  start: number;
+  end: number;
+}
+
+/** Coordinates of a point set sharded over Web Workers. Call `dispose()` when done. */
+export class DeformerPool {
+  readonly method: Method;
+  /** Number of points. */
+  readonly count: number;
+  /** Bytes of stored coordinates over all workers. */
+  readonly bytes: number;
+  private shards: Shard[];
+  private pending = new Map<number, Pending>();
+  private nextId = 1;
+
+  private constructor(shards: Shard[], method: Method, count: number, bytes: number) {
+    this.shards = shards;
+    this.method = method;
+    this.count = count;
+    this.bytes = bytes;
+    for (const s of shards) s.worker.onmessage = (ev: MessageEvent<WorkerReply>) => this.onReply(s, ev.data);
+    for (const s of shards) s.worker.onerror = (ev) => this.failAll(new Error(`DeformerPool: a worker failed: ${ev.message}`));
+  }
+
+  /** Number of workers. */
+  get workers(): number {
+    return this.shards.length;
+  }
+
+  /**
+   * Starts the workers and computes the coordinates of `points` (flat xyz) for `cage`.
+   * Rejects with the typed error of the first shard that fails (e.g. `CageError`, or
+   * `SomiglianaError` `points-outside` naming the global point index), or `cancelled`.
+   */
+  static async create(cage: Cage | CageArrays, points: ArrayLike<number>, options: PoolOptions = {}): Promise<DeformerPool> {
+    const C = 'DeformerPool.create';
+    const method = options.method ?? 'somigliana';
+    const cagePositions = Float64Array.from(cage.positions);
+    const cageFaces = Uint32Array.from(cage.faces);
+    const pts = Float64Array.from(points);
+    if (pts.length % 3 !== 0) throw new SomiglianaError('bad-argument', `${C}: ${pts.length} numbers is not xyz per point`);
+    const n = pts.length / 3;
+    const hw = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 4;
+    const want = options.workers ?? Math.min(hw, 8);
+    const count = Math.max(1, Math.min(Math.floor(want), Math.ceil(n / 64)));
+    if (options.signal?.aborted) throw new SomiglianaError('cancelled', `${C}: computation cancelled`);
+
+    let wasm: WebAssembly.Module | ArrayBuffer | string;
+    if (options.wasm === undefined) wasm = await compiledCore();
+    else if (options.wasm instanceof URL) wasm = options.wasm.href;
+    else wasm = options.wasm;
+
+    const shards: Shard[] = [];
+    for (let k = 0; k < count; k++) {
+      const start = Math.floor((k * n) / count);
+      const end = Math.floor(((k + 1) * n) / count);
+      shards.push({ worker: new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }), start, end });
+    }
+    const done = new Array<number>(count).fill(0);
+    const terminate = (): void => shards.forEach((s) => s.worker.terminate());
+
+    try {
+      const bytes = await new Promise<number>((resolve, reject) => {
+        let ready = 0;
+        let total = 0;
+        const onAbort = (): void => reject(new SomiglianaError('cancelled', `${C}: computation cancelled`));
+        options.signal?.addEventListener('abort', onAbort, { once: true });
+        const finish = (f: () => void): void => {
+          options.signal?.removeEventListener('abort', onAbort);
+          f();
+        };
+        shards.forEach((s, k) => {
+          s.worker.onerror = (ev) => {
+            ev.preventDefault();
+            finish(() => reject(new SomiglianaError('worker-failed', `${C}: worker ${k} failed to start: ${ev.message || 'script error'}`)));
+          };
+          s.worker.onmessage = (ev: MessageEvent<WorkerReply>) => {
+            const m = ev.data;
+            if (m.type === 'progress') {
+              done[k] = m.done;
+              options.onProgress?.(
+                done.reduce((a, b) => a + b, 0),
+                n,
+              );
+            } else if (m.type === 'ready') {
+              total += m.bytes;
+              if (++ready === count) finish(() => resolve(total));
+            } else if (m.type === 'error') {
+              finish(() => reject(revive(m.error)));
+            }
+          };
+          const msg: WorkerStart = {
+            type: 'start',
+            wasm,
+            cagePositions,
+            cageFaces,
+            points: pts,
+            range: [s.start, s.end],
+            method,
+            precision: options.precision,
+            memoryLimit: options.memoryLimit,
+            chunk: options.chunk ?? 256,
+          };
+          s.worker.postMessage(msg satisfies WorkerRequest);
+        });
+      });
+      return new DeformerPool(shards, method, n, bytes);
+    } catch (e) {
+      terminate();
+      throw e;
+    }
+  }
+
+  /**
+   * The deformed points (flat xyz, all shards joined in point order) for a deformed cage
+   * (flat xyz, rest vertex order). Written into `out` when given (length 3·count).
+   */
+  deform(deformedCage: ArrayLike<number>, params: DeformParams = {}, out?: Float32Array): Promise<Float32Array> {
+    const C = 'DeformerPool.deform';
+    if (this.shards.length === 0) return Promise.reject(new Error(`${C}: this DeformerPool was disposed`));
+    const result = out ?? new Float32Array(3 * this.count);
+    if (result.length !== 3 * this.count) {
+      return Promise.reject(new SomiglianaError('bad-argument', `${C}: out has ${result.length} numbers, expected ${3 * this.count}`));
+    }
+    const id = this.nextId++;
+    const cage = Float64Array.from(deformedCage);
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { out: result, left: this.shards.length, resolve, reject, failed: false });
+      for (const s of this.shards) s.worker.postMessage({ type: 'deform', id, cage, params: { ...params } } satisfies WorkerRequest);
+    });
+  }
+
+  private onReply(shard: Shard, m: WorkerReply): void {
+    if (m.type !== 'result' && m.type !== 'error') return;
+    const id = m.id;
+    if (id === undefined) {
+      if (m.type === 'error') this.failAll(revive(m.error));
+      return;
+    }
+    const p = this.pending.get(id);
+    if (!p) return;
+    if (m.type === 'error') {
+      if (!p.failed) p.reject(revive(m.error));
+      p.failed = true;
+    } else if (!p.failed) {
+      p.out.set(m.positions, 3 * shard.start);
+    }
+    if (--p.left === 0) {
+      this.pending.delete(id);
+      if (!p.failed) p.resolve(p.out);
+    }
+  }
+
+  private failAll(e: Error): void {
+    for (const p of this.pending.values()) if (!p.failed) p.reject(e);
+    this.pending.clear();
+  }
+
+  /** Frees every worker's wasm memory and terminates the workers. Safe to call twice. */
+  dispose(): void {
+    for (const s of this.shards) {
+      s.worker.postMessage({ type: 'dispose' } satisfies WorkerRequest);
+      s.worker.terminate();
+    }
+    this.shards = [];
+    this.failAll(new Error('DeformerPool.deform: the pool was disposed'));
+  }
+
+  [Symbol.dispose](): void {
+    this.dispose();
+  }
+}
