@@ -162,7 +162,7 @@ function freePort() {
 /** Starts vite from the repository root; resolves once it answers HTTP. */
 async function startVite() {
   const port = await freePort();
-  const child = spawn(join(root, 'node_modules', '.bin', 'vite'), ['--port', String(port), '--strictPort', '--host', HOST], {
+  const child = spawn(join(root, 'node_modules', '.bin', 'vite'), ['--port', String(port), '--strictPort', '--bypass-lock', '--host', HOST], {
     cwd: root,
     stdio: ['ignore', 'pipe', 'pipe'],
     env: { ...process.env, FORCE_COLOR: '0' },
