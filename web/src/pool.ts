@@ -11,10 +11,11 @@
  * pool.dispose();
  * ```
  *
- * Who frees what: every worker owns its wasm instance, cage and coordinates; `dispose()` asks them
- * to free those and terminates the workers (which releases the instances whatever state they are
- * in). A cancelled or failed `create` terminates its workers itself. The arrays that `deform`
- * returns are ordinary JavaScript memory, owned by the caller. Nothing here needs `Cage.dispose`
+ * Who frees what: every worker owns its wasm instance, cage and coordinates; `dispose()`
+ * terminates the workers, which releases the instances and all they hold whatever state they are
+ * in (a worker also frees its objects on a `{ type: 'dispose' }` message, for hosts that keep it).
+ * A cancelled or failed `create` terminates its workers itself. The arrays that `deform` returns
+ * are ordinary JavaScript memory, owned by the caller. Nothing here needs `Cage.dispose`
  * from the caller: a `Cage` passed in is only read (its positions and oriented faces).
  * @module
  */
@@ -246,10 +247,8 @@ export class DeformerPool {
 
   /** Frees every worker's wasm memory and terminates the workers. Safe to call twice. */
   dispose(): void {
-    for (const s of this.shards) {
-      s.worker.postMessage({ type: 'dispose' } satisfies WorkerRequest);
-      s.worker.terminate();
-    }
+    // Terminating a worker releases its wasm instance with everything in it.
+    for (const s of this.shards) s.worker.terminate();
     this.shards = [];
     this.failAll(new Error('DeformerPool.deform: the pool was disposed'));
   }

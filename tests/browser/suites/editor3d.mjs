@@ -1,0 +1,400 @@
+// Browser test of the 3D editor (index.html): loads with no console errors and draws; dragging a
+// cage handle deforms the mesh; undo/redo; the method switch changes the image; parameters apply
+// live; named poses; box selection; side by side; a state link restores the same image; the
+// autosave restores a reload; a malformed OBJ shows the error panel; the exported OBJ keeps the
+// model's faces. WebGL runs on SwiftShader (slow): waits are generous.
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+
+const VIEWPORT = { width: 1200, height: 800 };
+
+/** Share of the pixels whose colour passes `test(r, g, b)`. */
+function share(img, test) {
+  let n = 0;
+  for (let i = 0; i < img.data.length; i += img.channels) if (test(img.data[i], img.data[i + 1], img.data[i + 2])) n++;
+  return n / (img.width * img.height);
+}
+
+export default async function editor3d(browser, baseUrl, kit) {
+  const { check, assert, shots, root, decodePng, colourStats, pixelDiff, CANVAS_ONLY } = kit;
+  const models = JSON.parse(readFileSync(join(root, 'public', 'models', 'index.json'), 'utf8'));
+  const bar = models.find((m) => m.name === 'bar');
+
+  const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const errors = [];
+  const watch = (p, label) => {
+    p.on('console', (msg) => {
+      if (msg.type() === 'error') errors.push(`${label} console.error: ${msg.text()} (${msg.location().url})`);
+    });
+    p.on('pageerror', (err) => errors.push(`${label} page error: ${err.message}`));
+  };
+  watch(page, 'editor');
+  const hook = (p, fn, arg) => p.evaluate(fn, arg);
+  const settle = (p = page) => p.evaluate(() => window.__editor.settled());
+  const checksum = (p = page) => hook(p, () => window.__editor.checksum());
+  const handles = (p = page) => hook(p, () => window.__editor.handleScreen());
+  const shot = async (name, p = page, selector = '#view') => decodePng(await p.locator(selector).screenshot({ ...CANVAS_ONLY, path: join(shots, `${name}.png`) }));
+  const waitReady = (p) => p.waitForFunction(() => window.__editor?.ready === true, null, { timeout: 90_000 });
+  const control = (p, label) => p.locator('.lil-controller').filter({ has: p.locator('.lil-name', { hasText: new RegExp(`^${label}`) }) });
+  const button = (p, label) => p.locator('.lil-controller.lil-function button, .lil-controller.function button').filter({ hasText: label });
+  const near = (a, b, tol) => Math.abs(a - b) <= tol * Math.max(1, Math.abs(a), Math.abs(b));
+
+  let rest = { sum: NaN, handles: [], image: null };
+  let dragged = { sum: NaN, handles: [], image: null };
+
+  await check('3d: the editor opens the default model with its cage, no console errors, HUD with timings', async () => {
+    await page.goto(baseUrl, { waitUntil: 'load' });
+    await waitReady(page);
+    await settle();
+    assert(/3D cage editor/.test(await page.title()), `title is '${await page.title()}'`);
+    assert((await page.getAttribute('#teach-link', 'href')) === 'teach.html', 'no link to the 2D teaching tool');
+    assert(await page.locator('#error').isHidden(), `the error panel shows: ${await page.locator('#error').textContent()}`);
+    assert(await page.locator('#progress').isHidden(), 'the progress bar is still showing');
+    assert(errors.length === 0, errors.join('\n'));
+    assert((await hook(page, () => window.__editor.model)) === 'bar', 'the default model is not bar');
+    assert((await hook(page, () => window.__editor.method)) === 'somigliana', 'the default method is not somigliana');
+    const hud = await page.locator('#hud').textContent();
+    assert(/deform \d+\.\d ms · \d+ fps/.test(hud ?? ''), `HUD reads '${hud}'`);
+    assert(/on \d+ workers/.test(hud ?? ''), `HUD does not name the workers: '${hud}'`);
+    await page.screenshot({ path: join(shots, '3d-page.png') });
+    rest = { sum: await checksum(), handles: await handles(), image: null };
+    assert(rest.handles.length === bar.cageVertices, `${rest.handles.length} handles, the cage has ${bar.cageVertices} vertices`);
+    assert(Number.isFinite(rest.sum), `checksum() is ${rest.sum}`);
+  });
+
+  await check('3d: the canvas is not blank (shaded mesh, cage, grid)', async () => {
+    const img = await shot('3d-rest');
+    rest.image = img;
+    const { distinct, dominant } = colourStats(img);
+    assert(distinct >= 64, `only ${distinct} distinct colours`);
+    assert(dominant < 0.95, `one colour covers ${(dominant * 100).toFixed(1)}% of the canvas`);
+    const mesh = share(img, (r, g, b) => r - b > 60); // the orange mesh, shaded
+    const cage = share(img, (r, g, b) => b - r > 60); // the blue cage lines and handle rims
+    assert(mesh > 0.05, `the mesh covers ${(mesh * 100).toFixed(1)}% of the canvas`);
+    assert(cage > 0.002, `the cage covers ${(cage * 100).toFixed(2)}% of the canvas`);
+  });
+
+  // A handle well inside the canvas and left of the panel, far from the other handles on screen.
+  const pickHandle = (list) => {
+    let best = -1;
+    let bestD = -1;
+    list.forEach((h, i) => {
+      if (h.x < 100 || h.x > 800 || h.y < 150 || h.y > 700) return;
+      const d = Math.min(...list.map((o, j) => (j === i ? Infinity : Math.hypot(o.x - h.x, o.y - h.y))));
+      if (d > bestD) {
+        best = i;
+        bestD = d;
+      }
+    });
+    return best;
+  };
+  let index = -1;
+  const DX = 0;
+  const DY = -70;
+
+  await check('3d: dragging a cage handle moves it and deforms the rendered mesh', async () => {
+    index = pickHandle(rest.handles);
+    assert(index >= 0, 'no handle to drag in the visible area');
+    const box = await page.locator('#view').boundingBox();
+    const h = rest.handles[index];
+    const x0 = box.x + h.x;
+    const y0 = box.y + h.y;
+    await page.mouse.move(x0, y0);
+    await page.mouse.down();
+    await page.mouse.move(x0 + DX / 2, y0 + DY / 2, { steps: 4 });
+    await page.mouse.move(x0 + DX, y0 + DY, { steps: 4 });
+    await page.mouse.up();
+    await settle();
+    dragged = { sum: await checksum(), handles: await handles(), image: null };
+    const moved = dragged.handles[index];
+    assert(Math.hypot(moved.x - (h.x + DX), moved.y - (h.y + DY)) < 2, `handle ${index} is at ${JSON.stringify(moved)}, expected ${h.x + DX}, ${h.y + DY}`);
+    rest.handles.forEach((p, i) => {
+      if (i !== index) assert(Math.hypot(p.x - dragged.handles[i].x, p.y - dragged.handles[i].y) < 1e-3, `handle ${i} moved too`);
+    });
+    assert(Math.abs(dragged.sum - rest.sum) > 1e-3, `checksum() did not change (${rest.sum} → ${dragged.sum})`);
+    dragged.image = await shot('3d-dragged');
+    const diff = pixelDiff(rest.image, dragged.image);
+    assert(diff > 500, `only ${diff} pixels changed`);
+    const sel = await hook(page, () => window.__editor.selection());
+    assert(sel.length === 1 && sel[0] === index, `the selection is ${JSON.stringify(sel)}`);
+  });
+
+  await check('3d: Ctrl+Z undoes the drag and Ctrl+Shift+Z redoes it', async () => {
+    await page.locator('#view').focus();
+    await page.keyboard.press('Control+z');
+    await settle();
+    const undone = await checksum();
+    assert(near(undone, rest.sum, 1e-6), `after undo checksum() is ${undone}, at rest ${rest.sum}`);
+    await page.keyboard.press('Control+Shift+z');
+    await settle();
+    const redone = await checksum();
+    assert(near(redone, dragged.sum, 1e-6), `after redo checksum() is ${redone}, dragged ${dragged.sum}`);
+  });
+
+  await check('3d: switching the deformer (Green, mean value) changes the image; Somigliana again gives the same shape', async () => {
+    const sums = { somigliana: dragged.sum };
+    const select = control(page, 'deformer').locator('select');
+    for (const [method, label] of [['green', 'Green'], ['mvc', 'mean value']]) {
+      await select.selectOption({ label });
+      await page.waitForFunction((m) => window.__editor.method === m, method, { timeout: 60_000 });
+      await settle();
+      sums[method] = await checksum();
+      assert(JSON.stringify(await handles()) === JSON.stringify(dragged.handles), `the cage changed when switching to ${method}`);
+    }
+    assert(Math.abs(sums.green - sums.somigliana) > 1e-3, `green gives the somigliana shape (${sums.green})`);
+    assert(Math.abs(sums.mvc - sums.green) > 1e-3, `mvc gives the green shape (${sums.mvc})`);
+    const diff = pixelDiff(dragged.image, await shot('3d-dragged-mvc'));
+    assert(diff > 100, `only ${diff} pixels differ between somigliana and mvc`);
+    await select.selectOption({ label: 'Somigliana' });
+    await page.waitForFunction(() => window.__editor.method === 'somigliana');
+    await settle();
+    const back = await checksum();
+    assert(near(back, dragged.sum, 1e-9), `somigliana again gives ${back}, first ${dragged.sum}`);
+  });
+
+  await check('3d: ν, blend, σ and bulging apply live, without a new precompute', async () => {
+    let last = await checksum();
+    const steps = [
+      ['ν', '0.05'],
+      ['blend', '1'],
+      ['σ', '2'],
+    ];
+    for (const [label, value] of steps) {
+      const input = control(page, label).locator('input').last();
+      await input.fill(value);
+      await input.press('Enter');
+      await settle();
+      assert(await page.locator('#progress').isHidden(), `changing ${label} started a precompute`);
+      const now = await checksum();
+      assert(Math.abs(now - last) > 1e-5, `setting ${label} to ${value} did not change the shape (${now})`);
+      last = now;
+    }
+    await control(page, 'bulging').locator('select').selectOption({ label: 'solid-angle' });
+    await settle();
+    const now = await checksum();
+    assert(Math.abs(now - last) > 1e-5, `bulging solid-angle did not change the shape (${now})`);
+    await page.screenshot({ path: join(shots, '3d-page-params.png') });
+  });
+
+  await check('3d: the named poses and reset to rest', async () => {
+    await button(page, 'pose: bend').click();
+    await settle();
+    const bend = await checksum();
+    assert(Math.abs(bend - dragged.sum) > 1e-2, 'the bend pose did not change the shape');
+    const cage = await hook(page, () => window.__editor.cage());
+    const poseText = readFileSync(join(root, 'public', 'models', bar.poses.bend), 'utf8');
+    const pose = poseText.split('\n').filter((l) => l.startsWith('v ')).flatMap((l) => l.split(/\s+/).slice(1, 4).map(Number));
+    assert(cage.length === pose.length && cage.every((x, i) => Math.abs(x - pose[i]) < 1e-6), 'the cage is not the bend pose');
+    await shot('3d-bend');
+    await button(page, 'reset to rest').click();
+    await settle();
+    const h = await handles();
+    assert(h.every((p, i) => Math.hypot(p.x - rest.handles[i].x, p.y - rest.handles[i].y) < 1e-3), 'reset did not bring back the rest cage');
+    await page.keyboard.press('Control+z');
+    await settle();
+    assert(near(await checksum(), bend, 1e-6), 'undo after reset does not give the bend pose back');
+  });
+
+  await check('3d: shift-drag box-selects the handles inside the box', async () => {
+    const list = await handles();
+    const box = await page.locator('#view').boundingBox();
+    const xs = list.map((p) => p.x).sort((a, b) => a - b);
+    const ys = list.map((p) => p.y).sort((a, b) => a - b);
+    // A box over the left part of the cage, starting on empty space.
+    const rect = { x0: xs[0] - 20, y0: ys[0] - 20, x1: xs[Math.floor(xs.length / 3)] + 1, y1: ys[ys.length - 1] + 20 };
+    const inside = list.map((p, i) => (p.x >= rect.x0 && p.x <= rect.x1 && p.y >= rect.y0 && p.y <= rect.y1 ? i : -1)).filter((i) => i >= 0);
+    await page.keyboard.press('Escape');
+    await page.keyboard.down('Shift');
+    await page.mouse.move(box.x + rect.x0, box.y + rect.y0);
+    await page.mouse.down();
+    await page.mouse.move(box.x + rect.x1, box.y + rect.y1, { steps: 5 });
+    await page.mouse.up();
+    await page.keyboard.up('Shift');
+    await settle();
+    const sel = (await hook(page, () => window.__editor.selection())).sort((a, b) => a - b);
+    assert(inside.length > 3, `only ${inside.length} handles in the box`);
+    assert(JSON.stringify(sel) === JSON.stringify(inside), `selected ${JSON.stringify(sel)}, expected ${JSON.stringify(inside)}`);
+    await page.screenshot({ path: join(shots, '3d-box-selected.png') });
+    await page.keyboard.press('Escape');
+  });
+
+  await check('3d: the transform gizmo translates the selection (one undo step)', async () => {
+    await hook(page, () => window.__editor.select([0, 1, 2]));
+    await settle();
+    const before = await hook(page, () => window.__editor.cage());
+    const sum = await checksum();
+    const at = await hook(page, () => window.__editor.pivotScreen());
+    assert(at, 'no gizmo for a selection');
+    const box = await page.locator('#view').boundingBox();
+    // The gizmo's centre handle moves the selection in the view plane.
+    await page.mouse.move(box.x + at.x + 3, box.y + at.y + 3);
+    await page.mouse.move(box.x + at.x, box.y + at.y);
+    await page.mouse.down();
+    await page.mouse.move(box.x + at.x + 20, box.y + at.y - 20, { steps: 4 });
+    await page.mouse.move(box.x + at.x + 40, box.y + at.y - 40, { steps: 4 });
+    await page.mouse.up();
+    await settle();
+    const after = await hook(page, () => window.__editor.cage());
+    const delta = (i) => [0, 1, 2].map((k) => after[3 * i + k] - before[3 * i + k]);
+    const d0 = delta(0);
+    assert(Math.hypot(...d0) > 1e-3, 'the gizmo did not move the selection');
+    for (const i of [1, 2]) assert(delta(i).every((x, k) => Math.abs(x - d0[k]) < 1e-5), `vertex ${i} moved by ${delta(i)}, vertex 0 by ${d0}`);
+    for (let i = 3; i < before.length / 3; i++) assert(delta(i).every((x) => x === 0), `unselected vertex ${i} moved`);
+    assert(Math.abs((await checksum()) - sum) > 1e-4, 'the mesh did not follow the gizmo');
+    await page.screenshot({ path: join(shots, '3d-gizmo.png') });
+    await page.keyboard.press('Control+z');
+    await settle();
+    const undone = await hook(page, () => window.__editor.cage());
+    assert(undone.every((x, i) => x === before[i]), 'undo did not take back the gizmo move');
+    await page.keyboard.press('Escape');
+  });
+
+  await check('3d: the pool deforms the model at interactive rates', async () => {
+    const ms = await hook(page, () => window.__editor.timeDeform(15));
+    assert(ms < 40, `a deformation takes ${ms.toFixed(1)} ms (median of 15)`);
+  });
+
+  await check('3d: side by side shows a second deformer on the same cage with the same camera', async () => {
+    await control(page, 'side by side').locator('select').selectOption({ label: 'Green' });
+    await page.waitForFunction(() => window.__editor.compare === 'green', null, { timeout: 60_000 });
+    await settle();
+    assert(await page.locator('#view2').isVisible(), 'the second view is hidden');
+    const a = await shot('3d-side-a', page, '#view');
+    const b = await shot('3d-side-b', page, '#view2');
+    assert(colourStats(b).distinct >= 64, 'the second view is blank');
+    assert(pixelDiff(a, b) > 200, 'the two deformers draw the same image');
+    await page.screenshot({ path: join(shots, '3d-side-by-side.png') });
+    await control(page, 'side by side').locator('select').selectOption({ label: 'off' });
+    await page.waitForFunction(() => window.__editor.compare === null);
+    await settle();
+    assert(await page.locator('#view2').isHidden(), 'the second view still shows');
+  });
+
+  await check('3d: opening the state link restores the same image (pixel comparison)', async () => {
+    await settle();
+    const url = await hook(page, () => window.__editor.stateUrl());
+    assert(url.includes('#state='), `stateUrl() is ${url}`);
+    const here = await shot('3d-state-source');
+    const sum = await checksum();
+    const fresh = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
+    const other = await fresh.newPage();
+    watch(other, 'state link');
+    await other.goto(url, { waitUntil: 'load' });
+    await waitReady(other);
+    await settle(other);
+    const there = await shot('3d-state-restored', other);
+    const otherSum = await checksum(other);
+    const diff = pixelDiff(here, there, 12);
+    await fresh.close();
+    assert(near(otherSum, sum, 1e-6), `the link gives checksum ${otherSum}, the source ${sum}`);
+    assert(diff < 0.002 * here.width * here.height, `${diff} pixels differ between the source and the restored page`);
+  });
+
+  await check('3d: a reload (no link) restores the autosaved edit', async () => {
+    const sum = await checksum();
+    await page.waitForTimeout(400); // the autosave runs 250 ms after the last change
+    await page.goto(baseUrl, { waitUntil: 'load' });
+    await waitReady(page);
+    await settle();
+    const now = await checksum();
+    assert(near(now, sum, 1e-6), `after reload checksum() is ${now}, before ${sum}`);
+  });
+
+  await check('3d: the exported OBJ has the model’s vertex and face counts', async () => {
+    const obj = await hook(page, () => window.__editor.exportObj());
+    const faces = obj.split('\n').filter((l) => /^f\s/.test(l)).length;
+    const verts = obj.split('\n').filter((l) => /^v\s/.test(l)).length;
+    assert(faces === bar.meshFaces, `${faces} faces exported, the model has ${bar.meshFaces}`);
+    assert(verts === bar.meshVertices, `${verts} vertices exported, the model has ${bar.meshVertices}`);
+  });
+
+  await check('3d: GLB and cage-pose exports download valid files', async () => {
+    const get = async (label) => {
+      const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 20_000 }), button(page, label).click()]);
+      return { name: dl.suggestedFilename(), data: readFileSync(await dl.path()) };
+    };
+    const glb = await get('export mesh (GLB)');
+    assert(/\.glb$/.test(glb.name), `GLB named ${glb.name}`);
+    assert(glb.data.toString('latin1', 0, 4) === 'glTF', 'the GLB has no glTF header');
+    const pose = await get('export cage pose (JSON)');
+    const json = JSON.parse(pose.data.toString('utf8'));
+    const cage = await hook(page, () => window.__editor.cage());
+    assert(json.vertices.length === cage.length && json.vertices.every((x, i) => x === cage[i]), 'the pose JSON is not the cage');
+    assert(json.faces.length === 3 * bar.cageFaces, `the pose JSON has ${json.faces.length / 3} faces`);
+  });
+
+  await check('3d: importing a malformed OBJ shows the error panel with the typed error', async () => {
+    const before = await checksum();
+    await page.locator('#file').setInputFiles({
+      name: 'broken.obj',
+      mimeType: 'text/plain',
+      buffer: Buffer.from('# not a mesh\nv 0 0 zero\nf 1 2 3\n'),
+    });
+    await page.locator('#error').waitFor({ state: 'visible', timeout: 10_000 });
+    const text = await page.locator('#error').textContent();
+    assert(/bad-obj/.test(text ?? ''), `the error panel reads '${text}'`);
+    assert(/broken\.obj:2/.test(text ?? ''), `the error panel does not name the file and line: '${text}'`);
+    await page.screenshot({ path: join(shots, '3d-import-error.png') });
+    assert(near(await checksum(), before, 1e-9), 'the scene changed after a failed import');
+    await page.locator('#error-close').click();
+    assert(await page.locator('#error').isHidden(), 'the error panel does not close');
+  });
+
+  await check('3d: importing a mesh without a cage wraps it in a box cage and deforms it', async () => {
+    const star = readFileSync(join(root, 'public', 'models', 'torus.obj'));
+    await page.locator('#file').setInputFiles({ name: 'mine.obj', mimeType: 'text/plain', buffer: star });
+    await page.waitForFunction(() => window.__editor.model === 'custom:mine.obj', null, { timeout: 60_000 });
+    await settle();
+    assert(await page.locator('#error').isHidden(), `the error panel shows: ${await page.locator('#error').textContent()}`);
+    const img = await shot('3d-imported');
+    assert(colourStats(img).distinct >= 64, 'the imported model draws a blank canvas');
+  });
+
+  await check('3d: a reload keeps the imported model and its cage edit (IndexedDB + localStorage)', async () => {
+    const list = await handles();
+    const i = pickHandle(list);
+    const box = await page.locator('#view').boundingBox();
+    await page.mouse.move(box.x + list[i].x, box.y + list[i].y);
+    await page.mouse.down();
+    await page.mouse.move(box.x + list[i].x + 30, box.y + list[i].y - 30, { steps: 4 });
+    await page.mouse.up();
+    await settle();
+    const sum = await checksum();
+    await page.waitForTimeout(400);
+    await page.goto(baseUrl, { waitUntil: 'load' });
+    await waitReady(page);
+    await settle();
+    assert((await hook(page, () => window.__editor.model)) === 'custom:mine.obj', `after reload the model is ${await hook(page, () => window.__editor.model)}`);
+    const now = await checksum();
+    assert(near(now, sum, 1e-6), `after reload the imported model gives checksum ${now}, before ${sum}`);
+  });
+
+  await check('3d: the precompute shows progress and can be cancelled; the page stays responsive', async () => {
+    await control(page, 'model').locator('select').selectOption({ label: 'star' });
+    await page.locator('#progress').waitFor({ state: 'visible', timeout: 20_000 });
+    // The main thread keeps running while the workers compute.
+    const frames = await page.evaluate(
+      () => new Promise((resolve) => {
+        let n = 0;
+        const t0 = performance.now();
+        const tick = () => (performance.now() - t0 < 300 ? (n++, requestAnimationFrame(tick)) : resolve(n));
+        requestAnimationFrame(tick);
+      }),
+    );
+    assert(frames >= 3, `only ${frames} animation frames in 300 ms during the precompute`);
+    await page.locator('#progress-cancel').click();
+    await page.locator('#progress').waitFor({ state: 'hidden', timeout: 10_000 });
+    assert(await page.locator('#error').isHidden(), `cancelling shows an error: ${await page.locator('#error').textContent()}`);
+    assert(/cancelled/i.test((await page.locator('#notice').textContent()) ?? ''), 'no notice of the cancellation');
+    await control(page, 'deformer').locator('select').selectOption({ label: 'Green' });
+    await page.waitForFunction(() => window.__editor.method === 'green', null, { timeout: 60_000 });
+    await settle();
+    assert((await hook(page, () => window.__editor.model)) === 'star', 'the star model is not loaded');
+  });
+
+  await check('3d: no console errors or page errors during the whole run', async () => {
+    assert(errors.length === 0, errors.join('\n'));
+  });
+  await context.close();
+}

@@ -1,0 +1,212 @@
+// The editor's shareable state (model, method, parameters, cage pose, camera), its encoding in
+// the URL (`#state=…`, base64url JSON) and its autosave in localStorage; the undo history.
+import type { Bulging, Method } from '../../src/index.ts';
+
+export interface EditorParams {
+  nu: number;
+  blend: number;
+  bulging: Bulging;
+  sigma: number;
+}
+
+export interface EditorState {
+  /** A built-in model name, or `custom:<file>` for an imported one (not restorable from a link). */
+  model: string;
+  method: Method;
+  /** The second deformer of the side-by-side view, or null when off. */
+  compare: Method | null;
+  params: EditorParams;
+  /** Moved cage vertices: [index, x, y, z] (absolute positions), the others at rest. */
+  cage: [number, number, number, number][];
+  /** Camera position and target. */
+  camera: [number, number, number, number, number, number] | null;
+}
+
+const VERSION = 1;
+const STORAGE_KEY = 'somigliana.editor.state';
+const METHODS: readonly Method[] = ['somigliana', 'green', 'mvc'];
+const BULGING: readonly Bulging[] = ['none', 'solid-angle', 'swept-volume'];
+
+/** The moved vertices of `cage` relative to `rest` (exact: a link reproduces the same pixels). */
+export function cageDelta(rest: ArrayLike<number>, cage: ArrayLike<number>): [number, number, number, number][] {
+  const out: [number, number, number, number][] = [];
+  for (let i = 0; i < rest.length / 3; i++) {
+    const moved = [0, 1, 2].some((k) => cage[3 * i + k] !== rest[3 * i + k]);
+    if (moved) out.push([i, cage[3 * i], cage[3 * i + 1], cage[3 * i + 2]]);
+  }
+  return out;
+}
+
+/** Applies a delta to a copy of `rest`; ignores indices out of range. */
+export function applyDelta(rest: Float64Array, delta: EditorState['cage']): Float64Array {
+  const out = Float64Array.from(rest);
+  for (const [i, x, y, z] of delta) {
+    if (Number.isInteger(i) && i >= 0 && 3 * i + 2 < out.length) out.set([x, y, z], 3 * i);
+  }
+  return out;
+}
+
+function base64url(text: string): string {
+  const bytes = new TextEncoder().encode(text);
+  let bin = '';
+  for (const b of bytes) bin += String.fromCharCode(b);
+  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+
+function unbase64url(s: string): string {
+  const bin = atob(s.replace(/-/g, '+').replace(/_/g, '/'));
+  return new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
+}
+
+export function encodeState(s: EditorState): string {
+  return base64url(JSON.stringify({ v: VERSION, ...s }));
+}
+
+/** Decodes and validates a state; throws a readable error on garbage. */
+export function decodeState(text: string, fallback: EditorState): EditorState {
+  let raw: unknown;
+  try {
+    raw = JSON.parse(unbase64url(text));
+  } catch {
+    throw new Error('the shared state in the link is not readable (truncated or edited link?)');
+  }
+  const o = (raw ?? {}) as Partial<EditorState> & { v?: number };
+  if (o.v !== VERSION) throw new Error(`the shared state has version ${String(o.v)}, this editor reads version ${VERSION}`);
+  const num = (x: unknown, d: number): number => (typeof x === 'number' && Number.isFinite(x) ? x : d);
+  const p = (o.params ?? {}) as Partial<EditorParams>;
+  return {
+    model: typeof o.model === 'string' ? o.model : fallback.model,
+    method: METHODS.includes(o.method as Method) ? (o.method as Method) : fallback.method,
+    compare: METHODS.includes(o.compare as Method) ? (o.compare as Method) : null,
+    params: {
+      nu: Math.min(0.49, Math.max(0, num(p.nu, fallback.params.nu))),
+      blend: Math.min(1, Math.max(0, num(p.blend, fallback.params.blend))),
+      bulging: BULGING.includes(p.bulging as Bulging) ? (p.bulging as Bulging) : fallback.params.bulging,
+      sigma: Math.max(0, num(p.sigma, fallback.params.sigma)),
+    },
+    cage: Array.isArray(o.cage) ? o.cage.filter((e) => Array.isArray(e) && e.length === 4 && e.every((x) => typeof x === 'number' && Number.isFinite(x))) : [],
+    camera: Array.isArray(o.camera) && o.camera.length === 6 && o.camera.every((x) => Number.isFinite(x)) ? (o.camera as EditorState['camera']) : null,
+  };
+}
+
+/** The state carried by the page's URL (`#state=…`), or null. */
+export function stateFromUrl(): string | null {
+  const m = /(?:^#|&)state=([A-Za-z0-9_-]+)/.exec(location.hash);
+  return m ? m[1] : null;
+}
+
+export function urlFor(s: EditorState): string {
+  return `${location.origin}${location.pathname}#state=${encodeState(s)}`;
+}
+
+export function saveLocal(s: EditorState): void {
+  try {
+    localStorage.setItem(STORAGE_KEY, encodeState(s));
+  } catch {
+    // storage full or disabled: the URL still carries the state
+  }
+}
+
+export function loadLocal(): string | null {
+  try {
+    return localStorage.getItem(STORAGE_KEY);
+  } catch {
+    return null;
+  }
+}
+
+/** Undo/redo of cage poses: snapshots before each committed edit. */
+export class History {
+  private undoStack: Float64Array[] = [];
+  private redoStack: Float64Array[] = [];
+  private limit = 200;
+
+  /** Records `before` as the state to go back to; clears redo. */
+  push(before: Float64Array): void {
+    this.undoStack.push(Float64Array.from(before));
+    if (this.undoStack.length > this.limit) this.undoStack.shift();
+    this.redoStack = [];
+  }
+
+  undo(current: Float64Array): Float64Array | null {
+    const prev = this.undoStack.pop();
+    if (!prev) return null;
+    this.redoStack.push(Float64Array.from(current));
+    return prev;
+  }
+
+  redo(current: Float64Array): Float64Array | null {
+    const next = this.redoStack.pop();
+    if (!next) return null;
+    this.undoStack.push(Float64Array.from(current));
+    return next;
+  }
+
+  clear(): void {
+    this.undoStack = [];
+    this.redoStack = [];
+  }
+
+  get canUndo(): boolean {
+    return this.undoStack.length > 0;
+  }
+  get canRedo(): boolean {
+    return this.redoStack.length > 0;
+  }
+}
+
+/** An imported model as stored for the next visit (IndexedDB: it may be megabytes). */
+export interface StoredModel {
+  id: string;
+  title: string;
+  meshPositions: Float64Array;
+  meshFaces: Uint32Array;
+  /** The OBJ source of the mesh when it was an OBJ file (for a faithful export). */
+  meshObj?: string;
+  cagePositions: Float64Array;
+  cageFaces: Uint32Array;
+}
+
+const DB = 'somigliana-editor';
+const STORE = 'models';
+
+function openDb(): Promise<IDBDatabase> {
+  return new Promise((resolve, reject) => {
+    const req = indexedDB.open(DB, 1);
+    req.onupgradeneeded = () => req.result.createObjectStore(STORE);
+    req.onsuccess = () => resolve(req.result);
+    req.onerror = () => reject(req.error);
+  });
+}
+
+/** Keeps the last imported model (one slot) so that a reload restores it. Failures are ignored. */
+export async function storeModel(m: StoredModel): Promise<void> {
+  try {
+    const db = await openDb();
+    await new Promise<void>((resolve, reject) => {
+      const tx = db.transaction(STORE, 'readwrite');
+      tx.objectStore(STORE).put(m, 'last');
+      tx.oncomplete = () => resolve();
+      tx.onerror = () => reject(tx.error);
+    });
+    db.close();
+  } catch {
+    // private browsing or quota: the model is simply not kept
+  }
+}
+
+/** The stored imported model with this id, or null. */
+export async function loadStoredModel(id: string): Promise<StoredModel | null> {
+  try {
+    const db = await openDb();
+    const m = await new Promise<StoredModel | undefined>((resolve, reject) => {
+      const req = db.transaction(STORE, 'readonly').objectStore(STORE).get('last');
+      req.onsuccess = () => resolve(req.result as StoredModel | undefined);
+      req.onerror = () => reject(req.error);
+    });
+    db.close();
+    return m && m.id === id ? m : null;
+  } catch {
+    return null;
+  }
+}
