@@ -1,11 +1,13 @@
 // The npm package as a consumer gets it: `npm pack` the built repository, install the tarball
 // into a temporary project, then (1) run examples/node/deform.mjs there and compare its OBJ with
-// the CLI's, (2) build examples/vite-app with vite and load it in headless Chromium, (3)
-// type-check a consumer file importing every entry with `tsc --noEmit`, and (4) use the
-// inlined entry in Node with every way of reading the .wasm blocked.
+// the CLI's, (2) build examples/vite-app with vite and examples/webpack-app with webpack (its
+// two pages: the main entry with init(), and somigliana/inline) and load them in headless
+// Chromium, (3) type-check a consumer file importing every entry with `tsc --noEmit`, and (4)
+// use the inlined entry in Node with every way of reading the .wasm blocked.
 //
-// Needs a built dist/ (`npm run build`; `npm test` builds first). Installs only the tarball,
-// three and @types/three (from the npm cache when it has them).
+// Needs a built dist/ (`npm run build`; `npm test` builds first) and the repository's vite and
+// webpack (devDependencies). Installs only the tarball, three and @types/three (from the npm
+// cache when it has them).
 import { spawn } from 'node:child_process';
 import { cpSync, existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { createServer } from 'node:http';
@@ -289,29 +291,70 @@ console.log(moved.reduce((sum, x, k) => sum + x * (1 + (k % 7)), 0));
   return expected;
 }
 
-/** Opens the example at `url` in headless Chromium and checks what it published on `window.somigliana`. */
-async function checkPage(url: string, screenshot: string): Promise<void> {
-  const expected = await expectedChecksum();
+/** What a page did in headless Chromium: what it published on `window.somigliana`, its errors, its requests. */
+interface PageRun {
+  result: Record<string, unknown>;
+  errors: string[];
+  requests: string[];
+}
+
+/** Opens `url` in headless Chromium, waits for `window.somigliana` and collects page errors,
+ * console errors, failed requests, responses ≥ 400 and every requested URL. */
+async function openPage(url: string, screenshot: string): Promise<PageRun> {
   const { chromium } = await import('playwright-core');
   const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, headless: true });
   try {
     const page = await browser.newPage();
     const errors: string[] = [];
+    const requests: string[] = [];
     page.on('pageerror', (e) => errors.push(e.message));
     page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+    page.on('request', (r) => requests.push(r.url()));
+    page.on('requestfailed', (r) => errors.push(`failed: ${r.url()} (${r.failure()?.errorText})`));
     page.on('response', (r) => r.status() >= 400 && errors.push(`${r.status()} ${r.url()}`));
     await page.goto(url);
     await page.waitForFunction(() => (window as { somigliana?: unknown }).somigliana !== undefined, null, { timeout: 30_000 });
-    const r = await page.evaluate(() => (window as unknown as { somigliana: Record<string, unknown> }).somigliana);
-    expect(r.error).toBeUndefined();
-    expect(r.ok).toBe(true);
-    expect(Math.abs((r.checksum2d as number) - expected)).toBeLessThan(1e-6 * Math.max(1, Math.abs(expected)));
-    expect(r.poolError as number).toBeLessThan(1e-5);
-    expect(r.threeError as number).toBeLessThan(1e-5);
-    expect(errors).toEqual([]);
+    const result = await page.evaluate(() => (window as unknown as { somigliana: Record<string, unknown> }).somigliana);
     await page.screenshot({ path: join(tmp, screenshot) });
+    return { result, errors, requests };
   } finally {
     await browser.close();
+  }
+}
+
+function expectChecksum(r: Record<string, unknown>, expected: number): void {
+  expect(r.error).toBeUndefined();
+  expect(r.ok).toBe(true);
+  expect(Math.abs((r.checksum2d as number) - expected)).toBeLessThan(1e-6 * Math.max(1, Math.abs(expected)));
+}
+
+/** Opens the vite example at `url` in headless Chromium and checks what it published on `window.somigliana`. */
+async function checkPage(url: string, screenshot: string): Promise<void> {
+  const expected = await expectedChecksum();
+  const { result: r, errors } = await openPage(url, screenshot);
+  expectChecksum(r, expected);
+  expect(r.poolError as number).toBeLessThan(1e-5);
+  expect(r.threeError as number).toBeLessThan(1e-5);
+  expect(errors).toEqual([]);
+}
+
+/** Serves `dir` over HTTP on 127.0.0.1 (index.html for `/`, 404 outside `dir`) while `body` runs. */
+async function serveStatic(dir: string, body: (origin: string) => Promise<void>): Promise<void> {
+  const types: Record<string, string> = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
+  const server = createServer((req, res) => {
+    const path = join(dir, decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname));
+    const file = path.endsWith('/') ? join(path, 'index.html') : path;
+    if (!file.startsWith(dir) || !existsSync(file)) {
+      res.writeHead(404).end();
+      return;
+    }
+    res.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' }).end(readFileSync(file));
+  });
+  await new Promise<void>((r) => server.listen(0, '127.0.0.1', r));
+  try {
+    await body(`http://127.0.0.1:${(server.address() as AddressInfo).port}`);
+  } finally {
+    await new Promise((r) => server.close(r));
   }
 }
 
@@ -321,23 +364,7 @@ describe('in a browser', () => {
     const built = readdirSync(join(app, 'dist', 'assets'));
     expect(built.some((f) => f.endsWith('.wasm')), `a .wasm asset among ${built.join(', ')}`).toBe(true);
 
-    const types: Record<string, string> = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
-    const dist = join(app, 'dist');
-    const server = createServer((req, res) => {
-      const path = join(dist, decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname));
-      const file = path.endsWith('/') ? join(path, 'index.html') : path;
-      if (!file.startsWith(dist) || !existsSync(file)) {
-        res.writeHead(404).end();
-        return;
-      }
-      res.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' }).end(readFileSync(file));
-    });
-    await new Promise<void>((r) => server.listen(0, '127.0.0.1', r));
-    try {
-      await checkPage(`http://127.0.0.1:${(server.address() as AddressInfo).port}/`, 'vite-build.png');
-    } finally {
-      await new Promise((r) => server.close(r));
-    }
+    await serveStatic(join(app, 'dist'), (origin) => checkPage(`${origin}/`, 'vite-build.png'));
   }, 150_000);
 
   it("the vite example runs in vite's dev server (dependency pre-bundling) without warnings", async () => {
@@ -355,5 +382,36 @@ describe('in a browser', () => {
     } finally {
       await server.close();
     }
+  }, 120_000);
+
+  it('the webpack example (webpack 5, no loader or plugin) loads the .wasm after init(), and the inline entry fetches none', async () => {
+    // The example inside the consumer project: 'somigliana' resolves to its node_modules; the
+    // repository's webpack builds it.
+    const wp = join(app, 'webpack-app');
+    cpSync(join(root, 'examples', 'webpack-app'), wp, { recursive: true, filter: (p) => !/node_modules|dist$/.test(p) });
+    const log = await ok(bin('webpack'), ['--config', 'webpack.config.mjs'], wp, 90_000);
+    expect(log).toMatch(/compiled successfully/);
+    expect(log).not.toMatch(/WARNING|ERROR/);
+    const built = readdirSync(join(wp, 'dist'));
+    const wasm = built.filter((f) => f.endsWith('.wasm'));
+    expect(wasm, `one .wasm asset among ${built.join(', ')}`).toHaveLength(1);
+    expect(readFileSync(join(wp, 'dist', 'main.js'), 'utf8').includes(wasm[0]), `dist/main.js names ${wasm[0]}`).toBe(true);
+    expect(readFileSync(join(wp, 'dist', 'inline.js'), 'utf8').includes(wasm[0]), `dist/inline.js names ${wasm[0]}`).toBe(false);
+
+    const expected = await expectedChecksum();
+    await serveStatic(wp, async (origin) => {
+      const main = await openPage(`${origin}/index.html`, 'webpack-main.png');
+      expectChecksum(main.result, expected);
+      expect(main.result.entry).toBe('somigliana');
+      expect(main.errors).toEqual([]);
+      expect(main.requests).toContain(`${origin}/dist/${wasm[0]}`);
+
+      const inline = await openPage(`${origin}/inline.html`, 'webpack-inline.png');
+      expectChecksum(inline.result, expected);
+      expect(inline.result.entry).toBe('somigliana/inline');
+      expect(inline.errors).toEqual([]);
+      expect(inline.requests.filter((u) => /\.wasm(\?|$)/.test(u))).toEqual([]);
+      expect(inline.requests).toContain(`${origin}/dist/inline.js`);
+    });
   }, 120_000);
 });
