@@ -17,7 +17,7 @@
  * A cancelled or failed `create` terminates its workers itself. The arrays that `deform` returns
  * are ordinary JavaScript memory, owned by the caller. Nothing here needs `Cage.dispose`
  * from the caller: a `Cage` passed in is only read (its positions and oriented faces).
- * @module
+ * @module somigliana/worker
  */
 import { Cage } from './cage.js';
 import { CageError, SomiglianaError } from './errors.js';

@@ -8,7 +8,7 @@
  * target.deform(deformer, deformedCage, params);           // or target.apply(await pool.deform(...))
  * const helper = createCageHelper(cage); scene.add(helper); helper.setPositions(deformedCage);
  * ```
- * @module
+ * @module somigliana/three
  */
 import {
   BufferAttribute,

@@ -2,7 +2,9 @@
 // cage handle deforms the mesh; undo/redo; the method switch changes the image; parameters apply
 // live; named poses; box selection; side by side; a state link restores the same image; the
 // autosave restores a reload; a malformed OBJ shows the error panel; the exported OBJ keeps the
-// model's faces. WebGL runs on SwiftShader (slow): waits are generous.
+// model's faces; the gizmo rotates and scales a selection about its pivot; PLY, STL and GLB
+// import through three's loaders, and drag-and-drop import. WebGL runs on SwiftShader (slow):
+// waits are generous.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 
@@ -13,6 +15,72 @@ function share(img, test) {
   let n = 0;
   for (let i = 0; i < img.data.length; i += img.channels) if (test(img.data[i], img.data[i + 1], img.data[i + 2])) n++;
   return n / (img.width * img.height);
+}
+
+/**
+ * A closed, sphere-like triangle mesh: an octahedron subdivided `levels` times (each triangle
+ * into four), its vertices pushed onto the sphere of radius `r` about `centre`; faces outward.
+ */
+function octasphere(levels, r = 1, centre = [0, 0.5, 0]) {
+  const verts = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]];
+  let faces = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+  for (let l = 0; l < levels; l++) {
+    const mid = new Map();
+    const at = (a, b) => {
+      const key = a < b ? `${a},${b}` : `${b},${a}`;
+      if (!mid.has(key)) {
+        mid.set(key, verts.length);
+        verts.push(verts[a].map((x, k) => (x + verts[b][k]) / 2));
+      }
+      return mid.get(key);
+    };
+    faces = faces.flatMap(([a, b, c]) => {
+      const [ab, bc, ca] = [at(a, b), at(b, c), at(c, a)];
+      return [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]];
+    });
+  }
+  const positions = verts.map((v) => {
+    const n = Math.hypot(...v);
+    return v.map((x, k) => centre[k] + (r * x) / n);
+  });
+  return { positions, faces };
+}
+
+const fmt = (x) => x.toFixed(6);
+
+function toObj({ positions, faces }) {
+  return `${[...positions.map((p) => `v ${p.map(fmt).join(' ')}`), ...faces.map((f) => `f ${f.map((i) => i + 1).join(' ')}`)].join('\n')}\n`;
+}
+
+function toPly({ positions, faces }) {
+  const header = ['ply', 'format ascii 1.0', 'comment a subdivided octahedron', `element vertex ${positions.length}`, 'property float x', 'property float y', 'property float z', `element face ${faces.length}`, 'property list uchar int vertex_indices', 'end_header'];
+  return `${[...header, ...positions.map((p) => p.map(fmt).join(' ')), ...faces.map((f) => `3 ${f.join(' ')}`)].join('\n')}\n`;
+}
+
+function toStl({ positions, faces }, name = 'octasphere') {
+  const lines = [`solid ${name}`];
+  for (const f of faces) {
+    const [a, b, c] = f.map((i) => positions[i]);
+    const u = b.map((x, k) => x - a[k]);
+    const v = c.map((x, k) => x - a[k]);
+    const n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    const len = Math.hypot(...n) || 1;
+    lines.push(`  facet normal ${n.map((x) => fmt(x / len)).join(' ')}`, '    outer loop');
+    for (const p of [a, b, c]) lines.push(`      vertex ${p.map(fmt).join(' ')}`);
+    lines.push('    endloop', '  endfacet');
+  }
+  lines.push(`endsolid ${name}`);
+  return `${lines.join('\n')}\n`;
+}
+
+/** `p` rotated by `angle` (right-handed) about the unit axis `k` through `c`. */
+function rotateAbout(p, c, k, angle) {
+  const v = p.map((x, i) => x - c[i]);
+  const cos = Math.cos(angle);
+  const sin = Math.sin(angle);
+  const kxv = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]];
+  const kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+  return v.map((x, i) => c[i] + x * cos + kxv[i] * sin + k[i] * kv * (1 - cos));
 }
 
 export default async function editor3d(browser, baseUrl, kit) {
@@ -250,6 +318,85 @@ export default async function editor3d(browser, baseUrl, kit) {
     await page.keyboard.press('Escape');
   });
 
+  await check('3d: the gizmo rotates (E) and scales (R) a selection about its pivot; Ctrl+Z restores the cage', async () => {
+    const sel = [0, 1, 2, 3];
+    await hook(page, (s) => window.__editor.select(s), sel);
+    await settle();
+    await page.evaluate(() => document.activeElement?.blur?.());
+    const modeShown = () => control(page, 'gizmo').locator('select').evaluate((s) => s.options[s.selectedIndex].textContent);
+    const vtx = (cage, i) => [0, 1, 2].map((k) => cage[3 * i + k]);
+    const before = await hook(page, () => window.__editor.cage());
+    const sum = await checksum();
+    const pivot = [0, 1, 2].map((k) => sel.reduce((acc, i) => acc + before[3 * i + k], 0) / sel.length);
+    const expectMoved = (after, map, what) => {
+      for (const i of sel) {
+        const want = map(vtx(before, i));
+        const got = vtx(after, i);
+        assert(got.every((x, k) => Math.abs(x - want[k]) < 1e-4), `${what}: vertex ${i} is at ${got.map(fmt)}, expected ${want.map(fmt)}`);
+      }
+      for (let i = 0; i < before.length / 3; i++) {
+        if (!sel.includes(i)) assert(vtx(after, i).every((x, k) => x === before[3 * i + k]), `${what}: unselected vertex ${i} moved`);
+      }
+    };
+    const undoBack = async (what) => {
+      await page.keyboard.press('Control+z');
+      await settle();
+      const undone = await hook(page, () => window.__editor.cage());
+      assert(undone.every((x, i) => x === before[i]), `Ctrl+Z after the ${what} does not restore the cage`);
+      assert(near(await checksum(), sum, 1e-6), `Ctrl+Z after the ${what} does not restore the mesh`);
+    };
+
+    // Rotate: E switches the gizmo (and the panel) to rotate mode.
+    await page.keyboard.press('e');
+    assert(/rotate/.test(await modeShown()), `after E the panel shows gizmo '${await modeShown()}'`);
+    const angle = 0.5;
+    await hook(page, (a) => window.__editor.applyToSelection({ rotate: ['y', a] }), angle);
+    await settle();
+    const rotated = await hook(page, () => window.__editor.cage());
+    expectMoved(rotated, (p) => rotateAbout(p, pivot, [0, 1, 0], angle), 'rotation');
+    assert(Math.abs((await checksum()) - sum) > 1e-4, 'the mesh did not follow the rotation');
+    const piv = await hook(page, () => window.__editor.pivotScreen());
+    assert(piv, 'the gizmo disappeared after the rotation');
+    await page.screenshot({ path: join(shots, '3d-gizmo-rotated.png') });
+    await undoBack('rotation');
+    await page.keyboard.press('Control+Shift+z');
+    await settle();
+    const redone = await hook(page, () => window.__editor.cage());
+    assert(redone.every((x, i) => x === rotated[i]), 'Ctrl+Shift+Z does not redo the rotation');
+    await undoBack('redone rotation');
+
+    // Scale: R switches to scale mode; a non-uniform scale about the (unrotated) pivot.
+    await page.keyboard.press('r');
+    assert(/scale/.test(await modeShown()), `after R the panel shows gizmo '${await modeShown()}'`);
+    const s3 = [1.3, 0.8, 1.15];
+    await hook(page, (s) => window.__editor.applyToSelection({ scale: s }), s3);
+    await settle();
+    const scaled = await hook(page, () => window.__editor.cage());
+    expectMoved(scaled, (p) => p.map((x, k) => pivot[k] + s3[k] * (x - pivot[k])), 'scale');
+    assert(Math.abs((await checksum()) - sum) > 1e-4, 'the mesh did not follow the scale');
+    await page.screenshot({ path: join(shots, '3d-gizmo-scaled.png') });
+    await undoBack('scale');
+
+    // A uniform scale after a rotation: each applies about the current pivot, one undo step each.
+    await page.keyboard.press('e');
+    await hook(page, () => window.__editor.applyToSelection({ rotate: ['x', -0.3] }));
+    await page.keyboard.press('r');
+    await hook(page, () => window.__editor.applyToSelection({ scale: 0.7 }));
+    await settle();
+    const both = await hook(page, () => window.__editor.cage());
+    expectMoved(both, (p) => rotateAbout(p, pivot, [1, 0, 0], -0.3).map((x, k) => pivot[k] + 0.7 * (x - pivot[k])), 'rotation then scale');
+    await page.keyboard.press('Control+z');
+    await settle();
+    const half = await hook(page, () => window.__editor.cage());
+    expectMoved(half, (p) => rotateAbout(p, pivot, [1, 0, 0], -0.3), 'undoing the scale only');
+    await undoBack('rotation then scale');
+
+    await page.keyboard.press('w');
+    assert(/translate/.test(await modeShown()), `after W the panel shows gizmo '${await modeShown()}'`);
+    await page.keyboard.press('Escape');
+    await settle();
+  });
+
   await check('3d: the pool deforms the model at interactive rates', async () => {
     const ms = await hook(page, () => window.__editor.timeDeform(15));
     assert(ms < 40, `a deformation takes ${ms.toFixed(1)} ms (median of 15)`);
@@ -391,6 +538,74 @@ export default async function editor3d(browser, baseUrl, kit) {
     await page.waitForFunction(() => window.__editor.method === 'green', null, { timeout: 60_000 });
     await settle();
     assert((await hook(page, () => window.__editor.model)) === 'star', 'the star model is not loaded');
+  });
+
+  // Imports of a mesh alone: the editor wraps it in a box cage. Waits for the model or the error panel.
+  const sphere = octasphere(2, 0.8, [0.2, 0.9, -0.1]);
+  const smallSphere = octasphere(1, 0.5, [0, 0.6, 0]);
+  const importedModel = async (name) => {
+    await page.waitForFunction(
+      (id) => window.__editor.model === id || !document.getElementById('error').hidden,
+      `custom:${name}`,
+      { timeout: 60_000 },
+    );
+    assert(await page.locator('#error').isHidden(), `importing ${name} shows the error panel: ${await page.locator('#error').textContent()}`);
+    await settle();
+  };
+  const expectImported = async (name, mesh, shotName) => {
+    assert((await hook(page, () => window.__editor.model)) === `custom:${name}`, `the model is ${await hook(page, () => window.__editor.model)}`);
+    const faces = await hook(page, () => window.__editor.faceCount);
+    assert(faces === mesh.faces.length, `${name}: faceCount is ${faces}, the file has ${mesh.faces.length} faces`);
+    const obj = await hook(page, () => window.__editor.exportObj());
+    const verts = obj.split('\n').filter((l) => /^v\s/.test(l)).length;
+    assert(verts === mesh.positions.length, `${name}: ${verts} vertices after import, the file has ${mesh.positions.length} (not welded?)`);
+    const cage = await hook(page, () => window.__editor.cage());
+    const list = await handles();
+    assert(cage.length >= 24 && list.length === cage.length / 3, `${name}: a cage of ${cage.length / 3} vertices, ${list.length} handles`);
+    assert(/no cage given; a box cage was made/.test((await page.locator('#notice').textContent()) ?? ''), `${name}: no notice of the automatic cage`);
+    assert(Number.isFinite(await checksum()), `${name}: checksum() is not finite`);
+    const img = await shot(shotName);
+    assert(colourStats(img).distinct >= 64, `${name}: the imported model draws a blank canvas`);
+    assert(share(img, (r, g, b) => r - b > 60) > 0.01, `${name}: the mesh is not drawn`);
+  };
+  const importFile = async (name, mimeType, buffer) => {
+    await page.locator('#file').setInputFiles({ name, mimeType, buffer });
+    await importedModel(name);
+  };
+
+  await check('3d: importing an ASCII PLY alone (three’s PLYLoader) shows it in a box cage', async () => {
+    await importFile('sphere.ply', 'application/octet-stream', Buffer.from(toPly(sphere)));
+    await expectImported('sphere.ply', sphere, '3d-import-ply');
+  });
+
+  await check('3d: importing an ASCII STL alone (three’s STLLoader, vertices welded) shows it in a box cage', async () => {
+    await importFile('sphere.stl', 'model/stl', Buffer.from(toStl(sphere)));
+    await expectImported('sphere.stl', sphere, '3d-import-stl');
+  });
+
+  await check('3d: a GLB exported by the editor imports back with the same faces', async () => {
+    const faces = await hook(page, () => window.__editor.faceCount);
+    const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 20_000 }), button(page, 'export mesh (GLB)').click()]);
+    assert(/^sphere-\w+\.glb$/.test(dl.suggestedFilename()), `the GLB is named ${dl.suggestedFilename()}`);
+    const glb = readFileSync(await dl.path());
+    assert(glb.toString('latin1', 0, 4) === 'glTF', 'the GLB has no glTF header');
+    await importFile('roundtrip.glb', 'model/gltf-binary', glb);
+    assert(faces === sphere.faces.length, `the exported model had ${faces} faces`);
+    await expectImported('roundtrip.glb', sphere, '3d-import-glb');
+  });
+
+  await check('3d: dropping an OBJ file on the view imports it (drop overlay shown, then hidden)', async () => {
+    const dataTransfer = await page.evaluateHandle(() => new DataTransfer());
+    await dataTransfer.evaluate((dt, text) => dt.items.add(new File([text], 'dropped.obj', { type: 'text/plain' })), toObj(smallSphere));
+    await page.dispatchEvent('#view', 'dragenter', { dataTransfer });
+    await page.dispatchEvent('#view', 'dragover', { dataTransfer });
+    assert(await page.locator('#drop').isVisible(), 'the drop overlay does not show while dragging a file over the page');
+    await page.dispatchEvent('#view', 'drop', { dataTransfer });
+    await importedModel('dropped.obj');
+    assert(await page.locator('#drop').isHidden(), 'the drop overlay still shows after the drop');
+    await expectImported('dropped.obj', smallSphere, '3d-import-dropped');
+    const exported = await hook(page, () => window.__editor.exportObj());
+    assert(exported.split('\n').filter((l) => /^f\s/.test(l)).length === smallSphere.faces.length, 'the exported OBJ does not keep the dropped file’s faces');
   });
 
   await check('3d: no console errors or page errors during the whole run', async () => {

@@ -200,7 +200,12 @@ interface EditorHooks {
   select(indices: number[]): void;
   selection(): number[];
   cage(): number[];
+  /** One gizmo drag of the current selection in one step (rotate or scale mode; see `Editor.applyGizmo`). */
+  applyToSelection(step: GizmoStep): void;
 }
+
+/** A rotation about a world axis through the pivot (radians), or a scale about the pivot. */
+type GizmoStep = { rotate: ['x' | 'y' | 'z', number] } | { scale: number | [number, number, number] };
 
 declare global {
   interface Window {
@@ -582,6 +587,28 @@ class Editor {
     }
     times.sort((a, b) => a - b);
     return times[Math.floor(times.length / 2)];
+  }
+
+  /**
+   * A test hook for the rotate and scale gizmo, whose handles are impractical to drag from a
+   * test: the events of one TransformControls drag (mouseDown, the pivot rotated or scaled as the
+   * gizmo would, objectChange, mouseUp), so the selection moves through the editor's own handlers.
+   * Throws unless the gizmo shows, in the step's mode.
+   */
+  applyGizmo(step: GizmoStep): void {
+    const mode = 'rotate' in step ? 'rotate' : 'scale';
+    if (this.transform.object !== this.pivot) throw new Error('applyGizmo: nothing is selected');
+    if (this.transform.mode !== mode) throw new Error(`applyGizmo: the gizmo is in ${this.transform.mode} mode, not ${mode}`);
+    this.transform.dispatchEvent({ type: 'mouseDown', mode });
+    if ('rotate' in step) {
+      const [axis, angle] = step.rotate;
+      this.pivot.rotateOnWorldAxis(new Vector3(axis === 'x' ? 1 : 0, axis === 'y' ? 1 : 0, axis === 'z' ? 1 : 0), angle);
+    } else {
+      const s = typeof step.scale === 'number' ? [step.scale, step.scale, step.scale] : step.scale;
+      this.pivot.scale.multiply(new Vector3(s[0], s[1], s[2]));
+    }
+    this.transform.dispatchEvent({ type: 'objectChange' });
+    this.transform.dispatchEvent({ type: 'mouseUp', mode });
   }
 
   /** Where the gizmo is, CSS pixels of view A (null when hidden). */
@@ -1168,6 +1195,7 @@ async function main(): Promise<void> {
     select: (indices) => editor.setSelection(indices),
     selection: () => [...editor.selection],
     cage: () => Array.from(editor.cagePos),
+    applyToSelection: (step) => editor.applyGizmo(step),
   };
   window.__editor = hooks;
   await editor.start();
