@@ -20,6 +20,11 @@
 //! matrix `M(x) = Σ_i R_i T_i(x) R_iᵀ`, and the point is `M⁻¹ · rhs` (spec §4, step 7). The
 //! deformed cage's centroid `c` is subtracted from the cage vertices and added back after,
 //! which makes translations exact whatever the storage precision (`Σ T_i = I`).
+//!
+//! The per-point work is one dot product of the row with each coefficient column
+//! (16 f32 lanes: simd128 in wasm, SSE2 natively). Measured alternatives that were slower on
+//! the development machine: fusing the columns into one pass, two rows per pass, skipping
+//! coefficient blocks that vanish, tiling, and software prefetch.
 
 use crate::cage2::Cage2;
 use crate::cage3::Cage3;
@@ -161,8 +166,8 @@ impl Layout {
     }
     /// `(vertex stride, vertices, face stride, faces)`: in memory each point's row is stored
     /// component-major, all vertices' first number, then all vertices' second number, …, then
-    /// the faces' numbers likewise, so that a deformation can skip whole blocks whose
-    /// coefficients vanish.
+    /// the faces' numbers likewise ([`Coordinates::row`] returns the interleaved order of the
+    /// module docs).
     pub fn blocks(&self) -> (usize, usize, usize, usize) {
         (self.vertex_stride(), self.vertices, self.face_stride(), self.faces)
     }
@@ -323,96 +328,27 @@ impl OutScalar for f64 {
 /// Storage element type.
 pub trait StoreScalar: Copy + Default + std::ops::Mul<Output = Self> + std::ops::Add<Output = Self> {
     fn to_f64(self) -> f64;
-    /// The block kernel for this storage type, if it has a vectorized one.
+    /// Dot product of two equally long slices (vectorized where the type allows).
     #[inline(always)]
-    fn blocks_kernel(_row: &[Self], _coef_cm: &[Self], _n: usize, _frame: &Frame, _acc: &mut [f64; 12]) -> bool {
-        false
-    }
-    /// The block kernel for two rows at once (no-solve frames), if there is one.
-    #[inline(always)]
-    fn blocks_kernel_pair(_r0: &[Self], _r1: &[Self], _coef_cm: &[Self], _n: usize, _frame: &Frame, _a0: &mut [f64; 12], _a1: &mut [f64; 12]) -> bool {
-        false
+    fn dot(x: &[Self], c: &[Self]) -> f64 {
+        dot8(x, c)
     }
 }
+
 impl StoreScalar for f32 {
     fn to_f64(self) -> f64 {
         self as f64
     }
     #[inline(always)]
-    fn blocks_kernel(row: &[f32], coef_cm: &[f32], n: usize, frame: &Frame, acc: &mut [f64; 12]) -> bool {
-        if !lanes::ENABLED {
-            return false;
+    fn dot(x: &[f32], c: &[f32]) -> f64 {
+        if lanes::ENABLED {
+            lanes::dot16(x, c)
+        } else {
+            dot8(x, c)
         }
-        acc[..frame.width].fill(0.0);
-        for b in &frame.block_plan {
-            let x = &row[b.start..b.start + b.len];
-            let col = |w: usize| &coef_cm[w * n + b.start..w * n + b.start + b.len];
-            let c = &b.cols;
-            match b.count {
-                1 => acc[c[0]] += lanes::fused::<1>(x, [col(c[0])])[0],
-                2 => {
-                    let r = lanes::fused::<2>(x, [col(c[0]), col(c[1])]);
-                    acc[c[0]] += r[0];
-                    acc[c[1]] += r[1];
-                }
-                _ => {
-                    let mut g = 0;
-                    while g < b.count {
-                        let k = (b.count - g).min(3);
-                        if k == 3 {
-                            let r = lanes::fused::<3>(x, [col(c[g]), col(c[g + 1]), col(c[g + 2])]);
-                            acc[c[g]] += r[0];
-                            acc[c[g + 1]] += r[1];
-                            acc[c[g + 2]] += r[2];
-                        } else {
-                            for h in g..g + k {
-                                acc[c[h]] += lanes::fused::<1>(x, [col(c[h])])[0];
-                            }
-                        }
-                        g += k;
-                    }
-                }
-            }
-        }
-        true
-    }
-
-    #[inline(always)]
-    fn blocks_kernel_pair(r0: &[f32], r1: &[f32], coef_cm: &[f32], n: usize, frame: &Frame, a0: &mut [f64; 12], a1: &mut [f64; 12]) -> bool {
-        if !lanes::ENABLED || frame.width > 3 {
-            return false;
-        }
-        a0[..frame.width].fill(0.0);
-        a1[..frame.width].fill(0.0);
-        for b in &frame.block_plan {
-            let (x, y) = (&r0[b.start..b.start + b.len], &r1[b.start..b.start + b.len]);
-            let col = |w: usize| &coef_cm[w * n + b.start..w * n + b.start + b.len];
-            let c = &b.cols;
-            match b.count {
-                1 => {
-                    let (p, q) = lanes::fused_pair::<1>(x, y, [col(c[0])]);
-                    a0[c[0]] += p[0];
-                    a1[c[0]] += q[0];
-                }
-                2 => {
-                    let (p, q) = lanes::fused_pair::<2>(x, y, [col(c[0]), col(c[1])]);
-                    for k in 0..2 {
-                        a0[c[k]] += p[k];
-                        a1[c[k]] += q[k];
-                    }
-                }
-                _ => {
-                    let (p, q) = lanes::fused_pair::<3>(x, y, [col(c[0]), col(c[1]), col(c[2])]);
-                    for k in 0..3 {
-                        a0[c[k]] += p[k];
-                        a1[c[k]] += q[k];
-                    }
-                }
-            }
-        }
-        true
     }
 }
+
 impl StoreScalar for f64 {
     fn to_f64(self) -> f64 {
         self
@@ -448,7 +384,7 @@ fn dot8<S: StoreScalar>(x: &[S], c: &[S]) -> f64 {
 #[inline(always)]
 fn point_outputs<S: StoreScalar>(row: &[S], coef_cm: &[S], n: usize, width: usize, acc: &mut [f64; 12]) {
     for (w, a) in acc.iter_mut().enumerate().take(width) {
-        *a = dot8(row, &coef_cm[w * n..(w + 1) * n]);
+        *a = S::dot(row, &coef_cm[w * n..(w + 1) * n]);
     }
 }
 
@@ -485,29 +421,9 @@ fn apply_rows<S: StoreScalar, O: OutScalar>(data: &[S], coef_cm: &[S], n: usize,
     let d = frame.dim;
     let count = out.len() / d;
     let mut acc = [0.0f64; 12];
-    let mut acc1 = [0.0f64; 12];
-    let mut first = 0;
-    // Two points at a time where the kernel exists (each coefficient load serves both).
-    while first + 1 < count {
-        let (r0, r1) = (&data[first * n..(first + 1) * n], &data[(first + 1) * n..(first + 2) * n]);
-        if !S::blocks_kernel_pair(r0, r1, coef_cm, n, frame, &mut acc, &mut acc1) {
-            break;
-        }
-        finish_point(&acc[..frame.width], frame, &mut out[first * d..(first + 1) * d]);
-        finish_point(&acc1[..frame.width], frame, &mut out[(first + 1) * d..(first + 2) * d]);
-        first += 2;
-    }
-    for i in first..count {
+    for i in 0..count {
         let row = &data[i * n..(i + 1) * n];
-        if S::blocks_kernel(row, coef_cm, n, frame, &mut acc) {
-        } else if frame.dense {
-            point_outputs(row, coef_cm, n, frame.width, &mut acc);
-        } else {
-            for (w, segs) in frame.segments.iter().enumerate() {
-                let col = &coef_cm[w * n..(w + 1) * n];
-                acc[w] = segs.iter().map(|&(s0, len)| dot8(&row[s0..s0 + len], &col[s0..s0 + len])).sum();
-            }
-        }
+        point_outputs(row, coef_cm, n, frame.width, &mut acc);
         finish_point(&acc[..frame.width], frame, &mut out[i * d..(i + 1) * d]);
     }
 }
@@ -585,78 +501,30 @@ mod lanes {
     }
     pub use imp::*;
 
-    /// The same for two rows at once: each coefficient load feeds both rows.
+    /// One dot product, 16 floats per step in four independent accumulators.
     #[inline(always)]
-    pub fn fused_pair<const G: usize>(x: &[f32], y: &[f32], cols: [&[f32]; G]) -> ([f64; G], [f64; G]) {
+    pub fn dot16(x: &[f32], c: &[f32]) -> f64 {
         let n = x.len();
-        assert!(y.len() >= n);
-        for c in &cols {
-            assert!(c.len() >= n);
-        }
-        let mut ax = [zero(); G];
-        let mut ay = [zero(); G];
-        let n4 = n / 4 * 4;
+        assert!(c.len() >= n);
+        let (mut a0, mut a1, mut a2, mut a3) = (zero(), zero(), zero(), zero());
+        let n16 = n / 16 * 16;
         let mut j = 0;
-        while j < n4 {
-            // SAFETY: j + 4 <= n, and y and every column have at least n elements.
+        while j < n16 {
+            // SAFETY: j + 16 <= n <= c.len().
             unsafe {
-                let xv = load(x.as_ptr().add(j));
-                let yv = load(y.as_ptr().add(j));
-                for g in 0..G {
-                    let c = load(cols[g].as_ptr().add(j));
-                    ax[g] = madd(ax[g], xv, c);
-                    ay[g] = madd(ay[g], yv, c);
-                }
+                let (px, pc) = (x.as_ptr().add(j), c.as_ptr().add(j));
+                a0 = madd(a0, load(px), load(pc));
+                a1 = madd(a1, load(px.add(4)), load(pc.add(4)));
+                a2 = madd(a2, load(px.add(8)), load(pc.add(8)));
+                a3 = madd(a3, load(px.add(12)), load(pc.add(12)));
             }
-            j += 4;
+            j += 16;
         }
-        let (mut ox, mut oy) = ([0.0f64; G], [0.0f64; G]);
-        for g in 0..G {
-            let (mut tx, mut ty) = (hsum(ax[g]), hsum(ay[g]));
-            for i in n4..n {
-                tx += (x[i] * cols[g][i]) as f64;
-                ty += (y[i] * cols[g][i]) as f64;
-            }
-            ox[g] = tx;
-            oy[g] = ty;
+        let mut t = (hsum(a0) + hsum(a1)) + (hsum(a2) + hsum(a3));
+        for i in n16..n {
+            t += (x[i] * c[i]) as f64;
         }
-        (ox, oy)
-    }
-
-    /// `G` dot products of `x` with `cols[g]` in one pass over `x` (each load of `x` feeds
-    /// `G` multiply-adds), 8 floats per step.
-    #[inline(always)]
-    pub fn fused<const G: usize>(x: &[f32], cols: [&[f32]; G]) -> [f64; G] {
-        let n = x.len();
-        for c in &cols {
-            assert!(c.len() >= n);
-        }
-        let mut a0 = [zero(); G];
-        let mut a1 = [zero(); G];
-        let n8 = n / 8 * 8;
-        let mut j = 0;
-        while j < n8 {
-            // SAFETY: j + 8 <= n and every column has at least n elements (asserted above).
-            unsafe {
-                let x0 = load(x.as_ptr().add(j));
-                let x1 = load(x.as_ptr().add(j + 4));
-                for g in 0..G {
-                    let p = cols[g].as_ptr().add(j);
-                    a0[g] = madd(a0[g], x0, load(p));
-                    a1[g] = madd(a1[g], x1, load(p.add(4)));
-                }
-            }
-            j += 8;
-        }
-        let mut out = [0.0f64; G];
-        for g in 0..G {
-            let mut t = hsum(a0[g]) + hsum(a1[g]);
-            for i in n8..n {
-                t += (x[i] * cols[g][i]) as f64;
-            }
-            out[g] = t;
-        }
-        out
+        t
     }
 }
 
@@ -675,27 +543,12 @@ pub struct Frame {
     pub coef_cm32: Vec<f32>,
     /// Added to every output point (the deformed cage's centroid).
     pub center: [f64; 3],
-    /// Without the per-point solve, the output is `post · y + center` (column-major d×d):
-    /// the Somigliana coefficients are built in the frame of the global rotation, where many
-    /// of them are exactly zero.
+    /// Without the per-point solve, the output is `post · y + center` (column-major d×d): the
+    /// Somigliana coefficients are built in the frame of the global rotation R, as in the
+    /// spec's β = 0 form of step 7, `x̃ = R [Σ T_i Rᵀ ṽ_i + Σ m′_k K_k n⁰_k]`.
     pub post: [f64; 9],
-    /// Per column, the `(start, len)` runs of stored positions with a non-zero coefficient.
-    pub segments: Vec<Vec<(usize, usize)>>,
-    /// `true` when every column uses every stored number (the dense kernel is used).
-    pub dense: bool,
-    /// Per stored block (one component for every vertex or face), the columns that use it.
-    pub block_plan: Vec<BlockPlan>,
     /// Block structure of the stored row: (vertex stride, vertices, face stride, faces).
     blocks: (usize, usize, usize, usize),
-}
-
-/// One stored block and the (up to 12) output columns with non-zero coefficients on it.
-#[derive(Debug, Clone)]
-pub struct BlockPlan {
-    pub start: usize,
-    pub len: usize,
-    pub cols: [usize; 12],
-    pub count: usize,
 }
 
 impl Frame {
@@ -716,9 +569,6 @@ impl Frame {
             coef_cm32: Vec::new(),
             center,
             post,
-            segments: Vec::new(),
-            dense: true,
-            block_plan: Vec::new(),
             blocks,
         }
     }
@@ -728,7 +578,7 @@ impl Frame {
     }
 
     /// Reorders the coefficients from the interleaved row order in which they were built
-    /// into the stored (blocked) order, column-major, and finds each column's non-zero runs.
+    /// into the stored (blocked) order, column-major.
     fn done(mut self) -> Frame {
         let (n, w) = (self.row_len, self.width);
         let mut cm = vec![0.0; n * w];
@@ -738,45 +588,6 @@ impl Frame {
                 cm[c * n + p] = self.coef[j * w + c];
             }
         }
-        // Whole blocks (one stored component for every vertex or face) whose coefficients
-        // all vanish are skipped; adjacent active blocks merge into one run.
-        let (vs, nv, fs, nf) = self.blocks;
-        let mut spans: Vec<(usize, usize)> = (0..vs).map(|k| (k * nv, nv)).collect();
-        spans.extend((0..fs).map(|k| (vs * nv + k * nf, nf)));
-        self.segments = (0..w)
-            .map(|c| {
-                let col = &cm[c * n..(c + 1) * n];
-                let mut runs: Vec<(usize, usize)> = Vec::new();
-                for &(s0, len) in &spans {
-                    if len == 0 || col[s0..s0 + len].iter().all(|v| *v == 0.0) {
-                        continue;
-                    }
-                    match runs.last_mut() {
-                        Some((r0, rl)) if *r0 + *rl == s0 => *rl += len,
-                        _ => runs.push((s0, len)),
-                    }
-                }
-                runs
-            })
-            .collect();
-        self.block_plan = spans
-            .iter()
-            .filter(|(_, len)| *len > 0)
-            .filter_map(|&(s0, len)| {
-                let mut cols = [0usize; 12];
-                let mut count = 0;
-                for c in 0..w {
-                    if cm[c * n + s0..c * n + s0 + len].iter().any(|v| *v != 0.0) {
-                        cols[count] = c;
-                        count += 1;
-                    }
-                }
-                (count > 0).then_some(BlockPlan { start: s0, len, cols, count })
-            })
-            .collect();
-        let used: usize = self.segments.iter().map(|r| r.iter().map(|x| x.1).sum::<usize>()).sum();
-        // The sparse kernel pays off when at least a sixth of the work is skipped.
-        self.dense = used * 6 > 5 * n * w;
         self.coef_cm32 = cm.iter().map(|x| *x as f32).collect();
         self.coef_cm = cm;
         self
