@@ -2,7 +2,7 @@
 // typed errors for every validation failure, and a property test that nothing traps.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, CageError, SomiglianaError, init } from '../web/src/index.ts';
-import { L_SHAPE, SQUARE, maxAbsDiff, rng, similarity2, star } from './helpers.ts';
+import { L_SHAPE, SQUARE, maxAbsDiff, rng, similarity2, star, expectError } from './helpers.ts';
 
 beforeAll(async () => {
   await init();
@@ -26,17 +26,6 @@ function interior(cage: Cage, count: number, seed: number): Float64Array {
   return Float64Array.from(out);
 }
 
-function expectError(f: () => unknown, cls: typeof SomiglianaError, code: string, text: RegExp): void {
-  let err: unknown;
-  try {
-    f();
-  } catch (e) {
-    err = e;
-  }
-  expect(err, `expected a ${cls.name} with code ${code}`).toBeInstanceOf(cls);
-  expect((err as SomiglianaError).code).toBe(code);
-  expect((err as Error).message).toMatch(text);
-}
 
 describe('2D cage validation through the wasm API', () => {
   it('rejects fewer than 3 vertices', () => {

@@ -8,7 +8,7 @@ import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, CageError, SomiglianaError, init, parseObj } from '../web/src/index.ts';
 import type { Bulging, DeformParams, Method } from '../web/src/index.ts';
-import { maxAbsDiff, rng } from './helpers.ts';
+import { maxAbsDiff, rng, expectError } from './helpers.ts';
 
 beforeAll(async () => {
   await init();
@@ -151,17 +151,6 @@ const BULGING: Bulging[] = ['none', 'solid-angle', 'swept-volume'];
 const COMBOS: Required<DeformParams>[] = [];
 for (const blend of [0, 0.5, 1]) for (const bulging of BULGING) for (const sigma of [0, 1.5]) for (const nu of [0, 0.3, 0.45]) COMBOS.push({ blend, bulging, sigma, nu });
 
-function expectError(f: () => unknown, cls: typeof SomiglianaError, code: string, text: RegExp): void {
-  let err: unknown;
-  try {
-    f();
-  } catch (e) {
-    err = e;
-  }
-  expect(err, `expected a ${cls.name} with code ${code}`).toBeInstanceOf(cls);
-  expect((err as SomiglianaError).code).toBe(code);
-  expect((err as Error).message).toMatch(text);
-}
 
 // ---------------------------------------------------------------------------------------
 

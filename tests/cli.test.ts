@@ -1,23 +1,16 @@
 // The command line tool, run as a user runs it (node bin/somigliana.js …) on temporary files.
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, init, parseObj } from '../web/src/index.ts';
+import { runCli, writeIn } from './helpers.ts';
 
-const BIN = join(import.meta.dirname, '..', 'bin', 'somigliana.js');
 let dir: string;
 
-function cli(...args: string[]) {
-  const r = spawnSync(process.execPath, [BIN, ...args], { cwd: dir, encoding: 'utf8' });
-  return { code: r.status, out: r.stdout, err: r.stderr };
-}
+const cli = (...args: string[]) => runCli(dir, ...args);
+const write = (name: string, text: string): string => writeIn(dir, name, text);
 
-function write(name: string, text: string): string {
-  writeFileSync(join(dir, name), text);
-  return name;
-}
 
 const CAGE = 'v 0 0 0\nv 2 0 0\nv 2 1 0\nv 0 1 0\nf 1 2 3 4\n';
 const DEFORMED = 'v 0 0 0\nv 2.4 0.3 0\nv 2.3 1.4 0\nv 0 1 0\nf 1 2 3 4\n';

@@ -1,26 +1,19 @@
 // The command line tool on 3D inputs, run as a user runs it (node bin/somigliana.js …) on
 // temporary copies of the `bar` sample model and on broken variants of its cage.
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, init, parseObj } from '../web/src/index.ts';
+import { runCli, writeIn } from './helpers.ts';
 import type { DeformParams, Method } from '../web/src/index.ts';
 
-const BIN = join(import.meta.dirname, '..', 'bin', 'somigliana.js');
 const MODELS = join(import.meta.dirname, '..', 'public', 'models');
 let dir: string;
 
-function cli(...args: string[]) {
-  const r = spawnSync(process.execPath, [BIN, ...args], { cwd: dir, encoding: 'utf8' });
-  return { code: r.status, out: r.stdout, err: r.stderr };
-}
+const cli = (...args: string[]) => runCli(dir, ...args);
+const write = (name: string, text: string): string => writeIn(dir, name, text);
 
-function write(name: string, text: string): string {
-  writeFileSync(join(dir, name), text);
-  return name;
-}
 
 function read(name: string): string {
   return readFileSync(join(dir, name), 'utf8');

@@ -41,3 +41,38 @@ export function maxAbsDiff(a: ArrayLike<number>, b: ArrayLike<number>): number {
   for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]));
   return m;
 }
+
+import { spawnSync } from 'node:child_process';
+import { writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { expect } from 'vitest';
+import { SomiglianaError } from '../web/src/index.ts';
+
+/** Asserts that `f` throws an instance of `cls` with `code` and a message matching `text`. */
+export function expectError(f: () => unknown, cls: typeof SomiglianaError, code: string, text: RegExp): void {
+  let err: unknown;
+  try {
+    f();
+  } catch (e) {
+    err = e;
+  }
+  expect(err, `expected a ${cls.name} with code ${code}`).toBeInstanceOf(cls);
+  expect((err as SomiglianaError).code).toBe(code);
+  expect((err as Error).message).toMatch(text);
+}
+
+/** The CLI as a user runs it (`node bin/somigliana.js …`) in the folder `cwd`. */
+export function runCli(cwd: string, ...args: string[]): { code: number | null; out: string; err: string } {
+  const bin = join(import.meta.dirname, '..', 'bin', 'somigliana.js');
+  const r = spawnSync(process.execPath, [bin, ...args], { cwd, encoding: 'utf8' });
+  return { code: r.status, out: r.stdout, err: r.stderr };
+}
+
+/** Writes `text` to `dir/name` and returns `name`. */
+export function writeIn(dir: string, name: string, text: string): string {
+  writeFileSync(join(dir, name), text);
+  return name;
+}
+
+/** Headless Chromium flags that give WebGL2 through SwiftShader on a machine without a GPU. */
+export { CHROMIUM_ARGS } from './browser/chromium.mjs';

@@ -8,6 +8,7 @@
 // Needs a built dist/ (`npm run build`; `npm test` builds first) and the repository's vite and
 // webpack (devDependencies). Installs only the tarball, three and @types/three (from the npm
 // cache when it has them).
+import { CHROMIUM_ARGS } from './browser/chromium.mjs';
 import { spawn } from 'node:child_process';
 import { cpSync, existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { createServer } from 'node:http';
@@ -21,17 +22,6 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = join(root, 'public', 'models');
 const bin = (name: string): string => join(root, 'node_modules', '.bin', name);
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
-const CHROMIUM_ARGS = [
-  '--no-sandbox',
-  '--disable-gpu',
-  '--use-angle=swiftshader',
-  '--enable-unsafe-swiftshader',
-  '--disable-quic',
-  '--no-first-run',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-];
 
 let tmp = '';
 let app = '';
