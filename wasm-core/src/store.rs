@@ -21,10 +21,11 @@
 //! deformed cage's centroid `c` is subtracted from the cage vertices and added back after,
 //! which makes translations exact whatever the storage precision (`Σ T_i = I`).
 //!
-//! The per-point work is one dot product of the row with each coefficient column
-//! (16 f32 lanes: simd128 in wasm, SSE2 natively). Measured alternatives that were slower on
-//! the development machine: fusing the columns into one pass, two rows per pass, skipping
-//! coefficient blocks that vanish, tiling, and software prefetch.
+//! The per-point work is one dot product of the row with each coefficient column (16 f32
+//! lanes: simd128 in wasm, SSE2 natively); with three columns and rows of at most 1024
+//! numbers the three run in one pass over the row. Measured alternatives that were slower on
+//! the development machine: one pass for long rows, two rows per pass, skipping coefficient
+//! blocks that vanish, tiling, software prefetch, and a pass skewed across two rows.
 
 use crate::cage2::Cage2;
 use crate::cage3::Cage3;
@@ -328,6 +329,11 @@ impl OutScalar for f64 {
 /// Storage element type.
 pub trait StoreScalar: Copy + Default + std::ops::Mul<Output = Self> + std::ops::Add<Output = Self> {
     fn to_f64(self) -> f64;
+    /// Three columns in one pass where the type has a kernel for it (short rows only).
+    #[inline(always)]
+    fn dot3_fused(_row: &[Self], _coef_cm: &[Self], _n: usize, _width: usize, _acc: &mut [f64; 12]) -> bool {
+        false
+    }
     /// Dot product of two equally long slices (vectorized where the type allows).
     #[inline(always)]
     fn dot(x: &[Self], c: &[Self]) -> f64 {
@@ -338,6 +344,18 @@ pub trait StoreScalar: Copy + Default + std::ops::Mul<Output = Self> + std::ops:
 impl StoreScalar for f32 {
     fn to_f64(self) -> f64 {
         self as f64
+    }
+    #[inline(always)]
+    fn dot3_fused(row: &[f32], coef_cm: &[f32], n: usize, width: usize, acc: &mut [f64; 12]) -> bool {
+        // One pass over short rows; long rows (large cages) measured faster as three passes.
+        if !lanes::ENABLED || width != 3 || n > 1024 {
+            return false;
+        }
+        let (a, b, c) = lanes::dot3(row, &coef_cm[..n], &coef_cm[n..2 * n], &coef_cm[2 * n..3 * n]);
+        acc[0] = a;
+        acc[1] = b;
+        acc[2] = c;
+        true
     }
     #[inline(always)]
     fn dot(x: &[f32], c: &[f32]) -> f64 {
@@ -383,6 +401,9 @@ fn dot8<S: StoreScalar>(x: &[S], c: &[S]) -> f64 {
 /// column (the row stays in L1 between them).
 #[inline(always)]
 fn point_outputs<S: StoreScalar>(row: &[S], coef_cm: &[S], n: usize, width: usize, acc: &mut [f64; 12]) {
+    if S::dot3_fused(row, coef_cm, n, width, acc) {
+        return;
+    }
     for (w, a) in acc.iter_mut().enumerate().take(width) {
         *a = S::dot(row, &coef_cm[w * n..(w + 1) * n]);
     }
@@ -500,6 +521,36 @@ mod lanes {
         }
     }
     pub use imp::*;
+
+    /// Three dot products of `x` with `c0`, `c1`, `c2` in one pass, 8 floats per step.
+    #[inline(always)]
+    pub fn dot3(x: &[f32], c0: &[f32], c1: &[f32], c2: &[f32]) -> (f64, f64, f64) {
+        let n = x.len();
+        assert!(c0.len() >= n && c1.len() >= n && c2.len() >= n);
+        let (mut a0, mut b0, mut a1, mut b1, mut a2, mut b2) = (zero(), zero(), zero(), zero(), zero(), zero());
+        let n8 = n / 8 * 8;
+        let mut j = 0;
+        while j < n8 {
+            // SAFETY: j + 8 <= n <= every slice's length.
+            unsafe {
+                let (x0, x1) = (load(x.as_ptr().add(j)), load(x.as_ptr().add(j + 4)));
+                a0 = madd(a0, x0, load(c0.as_ptr().add(j)));
+                b0 = madd(b0, x1, load(c0.as_ptr().add(j + 4)));
+                a1 = madd(a1, x0, load(c1.as_ptr().add(j)));
+                b1 = madd(b1, x1, load(c1.as_ptr().add(j + 4)));
+                a2 = madd(a2, x0, load(c2.as_ptr().add(j)));
+                b2 = madd(b2, x1, load(c2.as_ptr().add(j + 4)));
+            }
+            j += 8;
+        }
+        let (mut t0, mut t1, mut t2) = (hsum(a0) + hsum(b0), hsum(a1) + hsum(b1), hsum(a2) + hsum(b2));
+        for i in n8..n {
+            t0 += (x[i] * c0[i]) as f64;
+            t1 += (x[i] * c1[i]) as f64;
+            t2 += (x[i] * c2[i]) as f64;
+        }
+        (t0, t1, t2)
+    }
 
     /// One dot product, 16 floats per step in four independent accumulators.
     #[inline(always)]
