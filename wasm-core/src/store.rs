@@ -165,14 +165,6 @@ impl Layout {
             (Method::Mvc, _) => 0,
         }
     }
-    /// `(vertex stride, vertices, face stride, faces)`: in memory each point's row is stored
-    /// component-major, all vertices' first number, then all vertices' second number, …, then
-    /// the faces' numbers likewise ([`Coordinates::row`] returns the interleaved order of the
-    /// module docs).
-    pub fn blocks(&self) -> (usize, usize, usize, usize) {
-        (self.vertex_stride(), self.vertices, self.face_stride(), self.faces)
-    }
-
     /// Stored numbers per point.
     pub fn row_len(&self) -> usize {
         self.vertex_stride() * self.vertices + self.face_stride() * self.faces
@@ -211,16 +203,12 @@ impl Coordinates {
     }
 
     /// The stored row of point `i` (0-based within this shard), as f64.
-    /// (In the interleaved order of the module docs: per vertex, then per face; the
-    /// storage itself is blocked component-major, see [`Layout::blocks`].)
     pub fn row(&self, i: usize) -> Vec<f64> {
         let n = self.layout.row_len();
-        let blocks = self.layout.blocks();
-        let get = |p: usize| match &self.data {
-            Data::F32(v) => v[i * n + p] as f64,
-            Data::F64(v) => v[i * n + p],
-        };
-        (0..n).map(|j| get(blocked_index(blocks, j))).collect()
+        match &self.data {
+            Data::F32(v) => v[i * n..(i + 1) * n].iter().map(|x| *x as f64).collect(),
+            Data::F64(v) => v[i * n..(i + 1) * n].to_vec(),
+        }
     }
 
     /// Sum of every stored number, read once in order with independent accumulators
@@ -598,14 +586,11 @@ pub struct Frame {
     /// Somigliana coefficients are built in the frame of the global rotation R, as in the
     /// spec's β = 0 form of step 7, `x̃ = R [Σ T_i Rᵀ ṽ_i + Σ m′_k K_k n⁰_k]`.
     pub post: [f64; 9],
-    /// Block structure of the stored row: (vertex stride, vertices, face stride, faces).
-    blocks: (usize, usize, usize, usize),
 }
 
 impl Frame {
-    fn new(dim: usize, solve: bool, blocks: (usize, usize, usize, usize), center: [f64; 3]) -> Frame {
+    fn new(dim: usize, solve: bool, row_len: usize, center: [f64; 3]) -> Frame {
         let width = if solve { dim + dim * dim } else { dim };
-        let row_len = blocks.0 * blocks.1 + blocks.2 * blocks.3;
         let mut post = [0.0; 9];
         for k in 0..dim {
             post[k * dim + k] = 1.0;
@@ -620,7 +605,6 @@ impl Frame {
             coef_cm32: Vec::new(),
             center,
             post,
-            blocks,
         }
     }
 
@@ -628,15 +612,13 @@ impl Frame {
         self.post[..m.len()].copy_from_slice(m);
     }
 
-    /// Reorders the coefficients from the interleaved row order in which they were built
-    /// into the stored (blocked) order, column-major.
+    /// Transposes the coefficients, built row by row, into the column-major order applied.
     fn done(mut self) -> Frame {
         let (n, w) = (self.row_len, self.width);
         let mut cm = vec![0.0; n * w];
         for j in 0..n {
-            let p = blocked_index(self.blocks, j);
             for c in 0..w {
-                cm[c * n + p] = self.coef[j * w + c];
+                cm[c * n + j] = self.coef[j * w + c];
             }
         }
         self.coef_cm32 = cm.iter().map(|x| *x as f32).collect();
@@ -653,7 +635,7 @@ impl Frame {
     pub fn mvc(dim: usize, def: &[f64]) -> Frame {
         let nv = def.len() / dim;
         let c = centroid(dim, def);
-        let mut f = Frame::new(dim, false, (1, nv, 0, 0), c);
+        let mut f = Frame::new(dim, false, nv, c);
         for i in 0..nv {
             let u: Vec<f64> = (0..dim).map(|k| def[i * dim + k] - c[k]).collect();
             f.set(i, &u);
@@ -665,7 +647,7 @@ impl Frame {
     pub fn green2(cage: &Cage2, def: &[DVec2]) -> Frame {
         let nv = cage.len();
         let c = centroid2(def);
-        let mut f = Frame::new(2, false, (1, nv, 1, nv), [c.x, c.y, 0.0]);
+        let mut f = Frame::new(2, false, 2 * nv, [c.x, c.y, 0.0]);
         for (i, v) in def.iter().enumerate() {
             let u = *v - c;
             f.set(i, &[u.x, u.y]);
@@ -682,7 +664,7 @@ impl Frame {
     pub fn green3(cage: &Cage3, def: &[DVec3]) -> Frame {
         let nv = cage.len();
         let c = centroid3(def);
-        let mut f = Frame::new(3, false, (1, nv, 1, cage.faces.len()), c.to_array());
+        let mut f = Frame::new(3, false, nv + cage.faces.len(), c.to_array());
         for (i, v) in def.iter().enumerate() {
             f.set(i, &(*v - c).to_array());
         }
@@ -702,7 +684,7 @@ impl Frame {
         let (c1, c2) = traction_factors(2, nu);
         let c = centroid2(def);
         let vs = somigliana2::VERTEX_STRIDE;
-        let mut f = Frame::new(2, solve, (vs, nv, somigliana2::FACE_STRIDE, nv), [c.x, c.y, 0.0]);
+        let mut f = Frame::new(2, solve, (vs + somigliana2::FACE_STRIDE) * nv, [c.x, c.y, 0.0]);
         // Without the solve every rotation is R: build in R's frame (y = Rᵀ(x̃ − c)), where
         // the rotation columns are unit vectors and many coefficients vanish; then x̃ = R y + c.
         let global = DMat2::from_angle(pose.similarity.angle);
@@ -763,7 +745,7 @@ impl Frame {
         let c = centroid3(def);
         let vs = somigliana3::VERTEX_STRIDE;
         let fs = somigliana3::FACE_STRIDE;
-        let mut f = Frame::new(3, solve, (vs, nv, fs, nf), c.to_array());
+        let mut f = Frame::new(3, solve, vs * nv + fs * nf, c.to_array());
         // Without the solve every rotation is R: build in R's frame, then x̃ = R y + c.
         let global = DMat3::from_quat(pose.similarity.rotation);
         if !solve {
@@ -818,21 +800,6 @@ impl Frame {
             f.set(base + fs * k + 3, &(r.z_axis * (kappa * m)).to_array());
         }
         f.done()
-    }
-}
-
-/// Stored position of the number at interleaved row index `j` (vertex-major `vs·i + k`,
-/// then face-major `vs·V + fs·f + k`): the row is stored component-major in blocks,
-/// `k·V + i` for vertices and `vs·V + k·F + f` for faces.
-#[inline]
-fn blocked_index(blocks: (usize, usize, usize, usize), j: usize) -> usize {
-    let (vs, nv, fs, nf) = blocks;
-    let vlen = vs * nv;
-    if j < vlen {
-        (j % vs) * nv + j / vs
-    } else {
-        let q = j - vlen;
-        vlen + (q % fs) * nf + q / fs
     }
 }
 
@@ -1006,22 +973,19 @@ impl Precompute {
                 (AnyCage::D3(c), Method::Mvc) => mvc3::mvc3_point(&c.verts, &c.faces, DVec3::new(p[0], p[1], p[2]), v),
             }
             let vl = v.len();
-            let blocks = self.coords.layout.blocks();
             match &mut self.coords.data {
                 Data::F32(out) => {
                     let row = &mut out[i * n..(i + 1) * n];
-                    for (j, x) in v.iter().chain(f.iter()).enumerate() {
-                        row[blocked_index(blocks, j)] = *x as f32;
+                    for (o, x) in row.iter_mut().zip(v.iter().chain(f.iter())) {
+                        *o = *x as f32;
                     }
                 }
                 Data::F64(out) => {
                     let row = &mut out[i * n..(i + 1) * n];
-                    for (j, x) in v.iter().chain(f.iter()).enumerate() {
-                        row[blocked_index(blocks, j)] = *x;
-                    }
+                    row[..vl].copy_from_slice(v);
+                    row[vl..].copy_from_slice(f);
                 }
             }
-            debug_assert_eq!(vl + f.len(), n);
         }
         self.done = end;
         self.coords.count - self.done
