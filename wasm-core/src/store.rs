@@ -1,8 +1,9 @@
 //! Stored coordinates and the per-frame coefficients that turn them into deformed points.
 //!
 //! # Layout
-//! Each point owns one contiguous row of `row_len` numbers: first `vertex_stride` numbers
-//! for every cage vertex (in vertex order), then `face_stride` numbers for every face
+//! Each point owns one contiguous row of `row_len` numbers. In *logical* order (the order of
+//! [`Coordinates::row`], the wasm `readRow` and every test) the row holds `vertex_stride`
+//! numbers for every cage vertex (in vertex order), then `face_stride` numbers for every face
 //! (2D: edge) in face order. Strides (ν-free, spec §3):
 //!
 //! | method | 2D vertex | 2D edge | 3D vertex | 3D face |
@@ -10,6 +11,12 @@
 //! | Somigliana | `Qxx Qyy Qxy w` | `l gx gy` | `Qxx Qyy Qzz Qxy Qxz Qyz wx wy wz` | `a gx gy gz` |
 //! | Green | `φ` | `ψ` | `φ` | `ψ` |
 //! | MVC | `φ` | — | `φ` | — |
+//!
+//! In *storage* each of the two sections is grouped by four elements, component-major inside a
+//! group (`Qxx₀ Qxx₁ Qxx₂ Qxx₃ Qyy₀ … wz₃`, then the next four vertices), and the `count % 4`
+//! leftover elements of a section follow with their numbers together ([`slot`],
+//! [`row_order`]). One number per element (Green, MVC) makes this the logical order. Nothing
+//! is padded: a row is exactly `row_len` numbers.
 //!
 //! Coordinates are computed in f64 and stored as f32 (the default) or f64.
 //!
@@ -21,11 +28,18 @@
 //! deformed cage's centroid `c` is subtracted from the cage vertices and added back after,
 //! which makes translations exact whatever the storage precision (`Σ T_i = I`).
 //!
-//! The per-point work is one dot product of the row with each coefficient column (16 f32
-//! lanes: simd128 in wasm, SSE2 natively); with three columns and rows of at most 1024
-//! numbers the three run in one pass over the row. Measured alternatives that were slower on
-//! the development machine: one pass for long rows, two rows per pass, skipping coefficient
-//! blocks that vanish, tiling, software prefetch, and a pass skewed across two rows.
+//! Kernels. The β = 0 3D Somigliana deformation with f32 storage (the default, and the case
+//! the benchmark times) does not multiply by the dense matrix: with every rotation equal to R
+//! and `u_i` the centred deformed vertex in R's frame, a vertex adds
+//! `c₁ (q_i u_i + w_i × u_i) + c₂ Q_i u_i` and a face adds `a_k A_k + s_k g_k`
+//! (`lanes::somigliana3_row`). Four vertices (faces) fill the four lanes of a SIMD vector,
+//! which is why storage is grouped by four; per vertex this reads 6 frame numbers instead of 27
+//! and does about 20 operations instead of 27 multiply-adds, per face 2 instead of 12 (which
+//! brings the deformation of the horse from about 2× to about 1.3× the time of streaming its
+//! coordinates once). Every other case is one dot product of the row with each coefficient
+//! column, in storage order (16 f32 lanes: simd128 in wasm, SSE2 natively; three columns in
+//! one pass for rows of at most 1024 numbers); the `M` columns skip the face numbers, which
+//! add nothing to `M`.
 
 use crate::cage2::Cage2;
 use crate::cage3::Cage3;
@@ -169,10 +183,43 @@ impl Layout {
     pub fn row_len(&self) -> usize {
         self.vertex_stride() * self.vertices + self.face_stride() * self.faces
     }
+    /// (stride, count) of the vertex numbers and of the face numbers of a row.
+    pub fn sections(&self) -> [(usize, usize); 2] {
+        [(self.vertex_stride(), self.vertices), (self.face_stride(), self.faces)]
+    }
     /// Bytes needed for `points` points.
     pub fn estimate_bytes(&self, points: usize, precision: Precision) -> u64 {
         points as u64 * self.row_len() as u64 * precision.bytes()
     }
+}
+
+/// Position within its section of number `comp` of element `e` (of `count` elements with
+/// `stride` numbers each): elements are grouped by four, component-major inside a group
+/// (`[x₀ x₁ x₂ x₃ y₀ y₁ y₂ y₃ …]`), and the `count % 4` leftover elements follow with their
+/// numbers together. With one number per element this is the identity.
+pub fn slot(e: usize, comp: usize, count: usize, stride: usize) -> usize {
+    let grouped = count / 4 * 4;
+    if e < grouped {
+        (e / 4) * 4 * stride + comp * 4 + e % 4
+    } else {
+        grouped * stride + (e - grouped) * stride + comp
+    }
+}
+
+/// Stored position of every number of a row given in logical order (vertex by vertex, then
+/// face by face, see the module docs); `sections` are (stride, count) of vertices and faces.
+pub fn row_order(sections: [(usize, usize); 2]) -> Vec<u32> {
+    let mut order = Vec::with_capacity(sections[0].0 * sections[0].1 + sections[1].0 * sections[1].1);
+    let mut base = 0;
+    for (stride, count) in sections {
+        for e in 0..count {
+            for comp in 0..stride {
+                order.push((base + slot(e, comp, count, stride)) as u32);
+            }
+        }
+        base += stride * count;
+    }
+    order
 }
 
 /// Stored numbers of a shard of points.
@@ -203,11 +250,17 @@ impl Coordinates {
     }
 
     /// The stored row of point `i` (0-based within this shard), as f64.
+    /// The numbers are returned in the logical order of the module docs, whatever the
+    /// grouping in storage.
     pub fn row(&self, i: usize) -> Vec<f64> {
+        self.row_in(&row_order(self.layout.sections()), i)
+    }
+
+    fn row_in(&self, order: &[u32], i: usize) -> Vec<f64> {
         let n = self.layout.row_len();
         match &self.data {
-            Data::F32(v) => v[i * n..(i + 1) * n].iter().map(|x| *x as f64).collect(),
-            Data::F64(v) => v[i * n..(i + 1) * n].to_vec(),
+            Data::F32(v) => order.iter().map(|&j| v[i * n + j as usize] as f64).collect(),
+            Data::F64(v) => order.iter().map(|&j| v[i * n + j as usize]).collect(),
         }
     }
 
@@ -238,8 +291,9 @@ impl Coordinates {
         let (c1, c2) = traction_factors(l.dim, nu);
         let vs = l.vertex_stride();
         let mut worst: f64 = 0.0;
+        let order = row_order(l.sections());
         for p in 0..self.count {
-            let row = self.row(p);
+            let row = self.row_in(&order, p);
             let mut acc = [0.0f64; 9];
             for i in 0..l.vertices {
                 for (k, a) in acc.iter_mut().enumerate().take(vs) {
@@ -292,9 +346,18 @@ impl Coordinates {
         assert_eq!(out.len(), d * self.count, "output buffer length");
         assert_eq!(frame.row_len, self.layout.row_len(), "frame built for another layout");
         let n = self.layout.row_len();
-        match &self.data {
-            Data::F32(v) => apply_rows(v, &frame.coef_cm32, n, frame, out),
-            Data::F64(v) => apply_rows(v, &frame.coef_cm, n, frame, out),
+        let l = self.layout;
+        match (&self.data, &frame.split3) {
+            (Data::F32(v), Some(k)) if l.method == Method::Somigliana && d == 3 && k.len() == 6 * l.vertices + 4 * l.faces => {
+                let mut acc = [0.0f64; 12];
+                for i in 0..self.count {
+                    let t = lanes::somigliana3_row(&v[i * n..(i + 1) * n], k, l.vertices, l.faces);
+                    acc[..3].copy_from_slice(&t);
+                    finish_point(&acc[..3], frame, &mut out[i * 3..(i + 1) * 3]);
+                }
+            }
+            (Data::F32(v), _) => apply_rows(v, &frame.coef_cm32, n, frame, out),
+            (Data::F64(v), _) => apply_rows(v, &frame.coef_cm, n, frame, out),
         }
     }
 }
@@ -386,14 +449,15 @@ fn dot8<S: StoreScalar>(x: &[S], c: &[S]) -> f64 {
 }
 
 /// All `width` outputs of one point: one dot product of the row with each coefficient
-/// column (the row stays in L1 between them).
+/// column (the row stays in L1 between them). The `M` columns (after the first `dim`) read only the first `m_len` numbers.
 #[inline(always)]
-fn point_outputs<S: StoreScalar>(row: &[S], coef_cm: &[S], n: usize, width: usize, acc: &mut [f64; 12]) {
-    if S::dot3_fused(row, coef_cm, n, width, acc) {
+fn point_outputs<S: StoreScalar>(row: &[S], coef_cm: &[S], n: usize, frame: &Frame, acc: &mut [f64; 12]) {
+    if S::dot3_fused(row, coef_cm, n, frame.width, acc) {
         return;
     }
-    for (w, a) in acc.iter_mut().enumerate().take(width) {
-        *a = S::dot(row, &coef_cm[w * n..(w + 1) * n]);
+    for (w, a) in acc.iter_mut().enumerate().take(frame.width) {
+        let len = if w < frame.dim { n } else { frame.m_len };
+        *a = S::dot(&row[..len], &coef_cm[w * n..w * n + len]);
     }
 }
 
@@ -432,7 +496,7 @@ fn apply_rows<S: StoreScalar, O: OutScalar>(data: &[S], coef_cm: &[S], n: usize,
     let mut acc = [0.0f64; 12];
     for i in 0..count {
         let row = &data[i * n..(i + 1) * n];
-        point_outputs(row, coef_cm, n, frame.width, &mut acc);
+        point_outputs(row, coef_cm, n, frame, &mut acc);
         finish_point(&acc[..frame.width], frame, &mut out[i * d..(i + 1) * d]);
     }
 }
@@ -460,6 +524,18 @@ mod lanes {
             f32x4_add(acc, f32x4_mul(a, b))
         }
         #[inline(always)]
+        pub fn add(a: V, b: V) -> V {
+            f32x4_add(a, b)
+        }
+        #[inline(always)]
+        pub fn sub(a: V, b: V) -> V {
+            f32x4_sub(a, b)
+        }
+        #[inline(always)]
+        pub fn mul(a: V, b: V) -> V {
+            f32x4_mul(a, b)
+        }
+        #[inline(always)]
         pub fn hsum(v: V) -> f64 {
             (f32x4_extract_lane::<0>(v) as f64 + f32x4_extract_lane::<1>(v) as f64)
                 + (f32x4_extract_lane::<2>(v) as f64 + f32x4_extract_lane::<3>(v) as f64)
@@ -485,6 +561,18 @@ mod lanes {
             unsafe { _mm_add_ps(acc, _mm_mul_ps(a, b)) }
         }
         #[inline(always)]
+        pub fn add(a: V, b: V) -> V {
+            unsafe { _mm_add_ps(a, b) }
+        }
+        #[inline(always)]
+        pub fn sub(a: V, b: V) -> V {
+            unsafe { _mm_sub_ps(a, b) }
+        }
+        #[inline(always)]
+        pub fn mul(a: V, b: V) -> V {
+            unsafe { _mm_mul_ps(a, b) }
+        }
+        #[inline(always)]
         pub fn hsum(v: V) -> f64 {
             let mut a = [0f32; 4];
             unsafe { _mm_storeu_ps(a.as_mut_ptr(), v) };
@@ -503,6 +591,15 @@ mod lanes {
         }
         pub fn madd(acc: V, a: V, b: V) -> V {
             [acc[0] + a[0] * b[0], acc[1] + a[1] * b[1], acc[2] + a[2] * b[2], acc[3] + a[3] * b[3]]
+        }
+        pub fn add(a: V, b: V) -> V {
+            [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+        }
+        pub fn sub(a: V, b: V) -> V {
+            [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+        }
+        pub fn mul(a: V, b: V) -> V {
+            [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
         }
         pub fn hsum(v: V) -> f64 {
             (v[0] as f64 + v[1] as f64) + (v[2] as f64 + v[3] as f64)
@@ -565,6 +662,66 @@ mod lanes {
         }
         t
     }
+
+    /// The β = 0 3D Somigliana output of one stored row in the frame of the global rotation
+    /// (see [`super::Frame::split3`]): `Σ_i [c₁ (q_i u_i + w_i × u_i) + c₂ Q_i u_i] +
+    /// Σ_k (a_k A_k + s_k g_k)`, with `p₁ = c₁ u_i`, `p₂ = c₂ u_i` from the frame. Four
+    /// vertices (faces) per step, one lane each, in the grouped order of [`super::row_order`];
+    /// then the leftover vertices and faces one by one. About 20 operations per vertex instead of 27
+    /// multiply-adds, and 6 coefficients read per vertex instead of 27.
+    #[inline(always)]
+    pub fn somigliana3_row(row: &[f32], k: &[f32], nv: usize, nf: usize) -> [f64; 3] {
+        assert!(row.len() >= 9 * nv + 4 * nf && k.len() >= 6 * nv + 4 * nf);
+        let (vb, fb) = (nv / 4, nf / 4);
+        let (d, c) = (row.as_ptr(), k.as_ptr());
+        let (mut ax, mut ay, mut az) = (zero(), zero(), zero());
+        for b in 0..vb {
+            // SAFETY: block b reads row[36b..36b+36] and k[24b..24b+24], within 9nv and 6nv.
+            unsafe {
+                let (d, c) = (d.add(36 * b), c.add(24 * b));
+                let (p1x, p1y, p1z) = (load(c), load(c.add(4)), load(c.add(8)));
+                let (p2x, p2y, p2z) = (load(c.add(12)), load(c.add(16)), load(c.add(20)));
+                let (qxx, qyy, qzz) = (load(d), load(d.add(4)), load(d.add(8)));
+                let q = add(add(qxx, qyy), qzz);
+                let (qxy, qxz, qyz) = (load(d.add(12)), load(d.add(16)), load(d.add(20)));
+                let (wx, wy, wz) = (load(d.add(24)), load(d.add(28)), load(d.add(32)));
+                let tx = add(add(mul(q, p1x), mul(qxx, p2x)), add(mul(qxy, p2y), mul(qxz, p2z)));
+                let ty = add(add(mul(q, p1y), mul(qyy, p2y)), add(mul(qxy, p2x), mul(qyz, p2z)));
+                let tz = add(add(mul(q, p1z), mul(qzz, p2z)), add(mul(qxz, p2x), mul(qyz, p2y)));
+                ax = add(ax, add(tx, sub(mul(wy, p1z), mul(wz, p1y))));
+                ay = add(ay, add(ty, sub(mul(wz, p1x), mul(wx, p1z))));
+                az = add(az, add(tz, sub(mul(wx, p1y), mul(wy, p1x))));
+            }
+        }
+        let (fd, fc) = (9 * nv, 6 * nv);
+        let (mut bx, mut by, mut bz) = (zero(), zero(), zero());
+        for b in 0..fb {
+            // SAFETY: face block b reads 16 numbers from 9nv + 16b and from 6nv + 16b.
+            unsafe {
+                let (d, c) = (d.add(fd + 16 * b), c.add(fc + 16 * b));
+                let (a, gx, gy, gz) = (load(d), load(d.add(4)), load(d.add(8)), load(d.add(12)));
+                let (cx, cy, cz, s) = (load(c), load(c.add(4)), load(c.add(8)), load(c.add(12)));
+                bx = add(bx, add(mul(a, cx), mul(gx, s)));
+                by = add(by, add(mul(a, cy), mul(gy, s)));
+                bz = add(bz, add(mul(a, cz), mul(gz, s)));
+            }
+        }
+        let mut t = [hsum(add(ax, bx)), hsum(add(ay, by)), hsum(add(az, bz))];
+        let (rv, kv) = (row[36 * vb..9 * nv].as_chunks::<9>().0, k[24 * vb..6 * nv].as_chunks::<6>().0);
+        for (r, p) in rv.iter().zip(kv) {
+            let q = r[0] + r[1] + r[2];
+            t[0] += (q * p[0] + r[0] * p[3] + r[3] * p[4] + r[4] * p[5] + r[7] * p[2] - r[8] * p[1]) as f64;
+            t[1] += (q * p[1] + r[3] * p[3] + r[1] * p[4] + r[5] * p[5] + r[8] * p[0] - r[6] * p[2]) as f64;
+            t[2] += (q * p[2] + r[4] * p[3] + r[5] * p[4] + r[2] * p[5] + r[6] * p[1] - r[7] * p[0]) as f64;
+        }
+        let (rf, kf) = (row[fd + 16 * fb..fd + 4 * nf].as_chunks::<4>().0, k[fc + 16 * fb..fc + 4 * nf].as_chunks::<4>().0);
+        for (r, p) in rf.iter().zip(kf) {
+            t[0] += (r[0] * p[0] + r[1] * p[3]) as f64;
+            t[1] += (r[0] * p[1] + r[2] * p[3]) as f64;
+            t[2] += (r[0] * p[2] + r[3] * p[3]) as f64;
+        }
+        t
+    }
 }
 
 /// Per-frame coefficients: everything a deformed cage determines before touching a point.
@@ -575,22 +732,34 @@ pub struct Frame {
     pub width: usize,
     pub solve: bool,
     pub row_len: usize,
-    /// `row_len × width`, row-major, f64 (as built).
+    /// `row_len × width`, row-major, f64, in the logical order of the stored numbers (as built).
     pub coef: Vec<f64>,
-    /// The same, column-major (`width` columns of `row_len`), f64 and f32, as applied.
+    /// The same, column-major (`width` columns of `row_len`) in the stored (grouped) order of
+    /// [`row_order`], f64 and f32, as applied by the general kernel.
     pub coef_cm: Vec<f64>,
     pub coef_cm32: Vec<f32>,
+    /// Leading numbers of a row that the `M` columns read (the vertex numbers: faces add
+    /// nothing to `M`); `row_len` when there is no solve.
+    pub m_len: usize,
+    /// β = 0 3D Somigliana only: `p₁ = c₁ u_i`, `p₂ = c₂ u_i` per vertex (6 numbers, `u_i` the
+    /// centred deformed vertex in R's frame) and `A_k`, `s_k` per face (4 numbers), grouped
+    /// by four like the rows, for `lanes::somigliana3_row`. The kernel uses the structure
+    /// of `T_i = c₁ (q_i I + W_i) + c₂ Q_i` instead of a dense 3-column product.
+    pub split3: Option<Vec<f32>>,
     /// Added to every output point (the deformed cage's centroid).
     pub center: [f64; 3],
     /// Without the per-point solve, the output is `post · y + center` (column-major d×d): the
     /// Somigliana coefficients are built in the frame of the global rotation R, as in the
     /// spec's β = 0 form of step 7, `x̃ = R [Σ T_i Rᵀ ṽ_i + Σ m′_k K_k n⁰_k]`.
     pub post: [f64; 9],
+    sections: [(usize, usize); 2],
 }
 
 impl Frame {
-    fn new(dim: usize, solve: bool, row_len: usize, center: [f64; 3]) -> Frame {
+    /// `sections`: (stride, count) of the vertex numbers and of the face numbers.
+    fn new(dim: usize, solve: bool, sections: [(usize, usize); 2], center: [f64; 3]) -> Frame {
         let width = if solve { dim + dim * dim } else { dim };
+        let row_len = sections[0].0 * sections[0].1 + sections[1].0 * sections[1].1;
         let mut post = [0.0; 9];
         for k in 0..dim {
             post[k * dim + k] = 1.0;
@@ -603,8 +772,11 @@ impl Frame {
             coef: vec![0.0; row_len * width],
             coef_cm: Vec::new(),
             coef_cm32: Vec::new(),
+            m_len: if solve { sections[0].0 * sections[0].1 } else { row_len },
+            split3: None,
             center,
             post,
+            sections,
         }
     }
 
@@ -612,13 +784,15 @@ impl Frame {
         self.post[..m.len()].copy_from_slice(m);
     }
 
-    /// Transposes the coefficients, built row by row, into the column-major order applied.
+    /// Transposes the coefficients, built row by row in logical order, into the column-major,
+    /// grouped order applied.
     fn done(mut self) -> Frame {
         let (n, w) = (self.row_len, self.width);
+        let order = row_order(self.sections);
         let mut cm = vec![0.0; n * w];
-        for j in 0..n {
+        for (j, &pj) in order.iter().enumerate() {
             for c in 0..w {
-                cm[c * n + j] = self.coef[j * w + c];
+                cm[c * n + pj as usize] = self.coef[j * w + c];
             }
         }
         self.coef_cm32 = cm.iter().map(|x| *x as f32).collect();
@@ -635,7 +809,7 @@ impl Frame {
     pub fn mvc(dim: usize, def: &[f64]) -> Frame {
         let nv = def.len() / dim;
         let c = centroid(dim, def);
-        let mut f = Frame::new(dim, false, nv, c);
+        let mut f = Frame::new(dim, false, [(1, nv), (0, 0)], c);
         for i in 0..nv {
             let u: Vec<f64> = (0..dim).map(|k| def[i * dim + k] - c[k]).collect();
             f.set(i, &u);
@@ -647,7 +821,7 @@ impl Frame {
     pub fn green2(cage: &Cage2, def: &[DVec2]) -> Frame {
         let nv = cage.len();
         let c = centroid2(def);
-        let mut f = Frame::new(2, false, 2 * nv, [c.x, c.y, 0.0]);
+        let mut f = Frame::new(2, false, [(1, nv), (1, nv)], [c.x, c.y, 0.0]);
         for (i, v) in def.iter().enumerate() {
             let u = *v - c;
             f.set(i, &[u.x, u.y]);
@@ -664,7 +838,7 @@ impl Frame {
     pub fn green3(cage: &Cage3, def: &[DVec3]) -> Frame {
         let nv = cage.len();
         let c = centroid3(def);
-        let mut f = Frame::new(3, false, nv + cage.faces.len(), c.to_array());
+        let mut f = Frame::new(3, false, [(1, nv), (1, cage.faces.len())], c.to_array());
         for (i, v) in def.iter().enumerate() {
             f.set(i, &(*v - c).to_array());
         }
@@ -684,7 +858,7 @@ impl Frame {
         let (c1, c2) = traction_factors(2, nu);
         let c = centroid2(def);
         let vs = somigliana2::VERTEX_STRIDE;
-        let mut f = Frame::new(2, solve, (vs + somigliana2::FACE_STRIDE) * nv, [c.x, c.y, 0.0]);
+        let mut f = Frame::new(2, solve, [(vs, nv), (somigliana2::FACE_STRIDE, nv)], [c.x, c.y, 0.0]);
         // Without the solve every rotation is R: build in R's frame (y = Rᵀ(x̃ − c)), where
         // the rotation columns are unit vectors and many coefficients vanish; then x̃ = R y + c.
         let global = DMat2::from_angle(pose.similarity.angle);
@@ -745,9 +919,10 @@ impl Frame {
         let c = centroid3(def);
         let vs = somigliana3::VERTEX_STRIDE;
         let fs = somigliana3::FACE_STRIDE;
-        let mut f = Frame::new(3, solve, vs * nv + fs * nf, c.to_array());
+        let mut f = Frame::new(3, solve, [(vs, nv), (fs, nf)], c.to_array());
         // Without the solve every rotation is R: build in R's frame, then x̃ = R y + c.
         let global = DMat3::from_quat(pose.similarity.rotation);
+        let mut split = vec![0f32; if solve { 0 } else { 6 * nv + 4 * nf }];
         if !solve {
             f.set_post(&global.to_cols_array());
         }
@@ -755,6 +930,12 @@ impl Frame {
             let r = if solve { DMat3::from_quat(pose.vertex_rotation[i]) } else { DMat3::IDENTITY };
             let cols = [r.x_axis, r.y_axis, r.z_axis];
             let u = if solve { def[i] - c } else { global.transpose() * (def[i] - c) };
+            if !solve {
+                let p = [u * c1, u * c2];
+                for comp in 0..6 {
+                    split[slot(i, comp, nv, 6)] = p[comp / 3][comp % 3] as f32;
+                }
+            }
             let z = r.transpose() * u;
             let za = z.to_array();
             // Order of the stored numbers: Qxx Qyy Qzz Qxy Qxz Qyz wx wy wz.
@@ -794,10 +975,20 @@ impl Frame {
             } else {
                 (DMat3::IDENTITY, global.transpose() * pose.direction[k])
             };
-            f.set(base + fs * k, &(t * (kappa * (3.0 - 4.0 * nu) * m)).to_array());
+            let a = t * (kappa * (3.0 - 4.0 * nu) * m);
+            f.set(base + fs * k, &a.to_array());
             f.set(base + fs * k + 1, &(r.x_axis * (kappa * m)).to_array());
             f.set(base + fs * k + 2, &(r.y_axis * (kappa * m)).to_array());
             f.set(base + fs * k + 3, &(r.z_axis * (kappa * m)).to_array());
+            if !solve {
+                let vals = [a.x, a.y, a.z, kappa * m];
+                for (comp, x) in vals.iter().enumerate() {
+                    split[6 * nv + slot(k, comp, nf, 4)] = *x as f32;
+                }
+            }
+        }
+        if !solve {
+            f.split3 = Some(split);
         }
         f.done()
     }
@@ -856,6 +1047,8 @@ pub struct Precompute {
     done: usize,
     scratch_v: Vec<f64>,
     scratch_f: Vec<f64>,
+    /// Stored position of each logical number of a row ([`row_order`]).
+    order: Vec<u32>,
 }
 
 /// Checks a flat point array: length multiple of `dim`, finite, and (for methods defined
@@ -944,6 +1137,7 @@ impl Precompute {
             done: 0,
             scratch_v: vec![0.0; vlen],
             scratch_f: vec![0.0; flen],
+            order: row_order(layout.sections()),
         })
     }
 
@@ -972,18 +1166,19 @@ impl Precompute {
                 }
                 (AnyCage::D3(c), Method::Mvc) => mvc3::mvc3_point(&c.verts, &c.faces, DVec3::new(p[0], p[1], p[2]), v),
             }
-            let vl = v.len();
+            let order = &self.order;
             match &mut self.coords.data {
                 Data::F32(out) => {
                     let row = &mut out[i * n..(i + 1) * n];
-                    for (o, x) in row.iter_mut().zip(v.iter().chain(f.iter())) {
-                        *o = *x as f32;
+                    for (&j, x) in order.iter().zip(v.iter().chain(f.iter())) {
+                        row[j as usize] = *x as f32;
                     }
                 }
                 Data::F64(out) => {
                     let row = &mut out[i * n..(i + 1) * n];
-                    row[..vl].copy_from_slice(v);
-                    row[vl..].copy_from_slice(f);
+                    for (&j, x) in order.iter().zip(v.iter().chain(f.iter())) {
+                        row[j as usize] = *x;
+                    }
                 }
             }
         }

@@ -228,3 +228,76 @@ fn model_cages_partition_of_unity_and_reproduction() {
         }
     }
 }
+
+/// Triangular bipyramid: 5 vertices and 6 faces, so that both the vertex and the face
+/// numbers of a row have leftovers after the groups of four.
+fn bipyramid_cage() -> Cage3 {
+    let p = [1., 0., 0., -0.5, 0.866, 0., -0.5, -0.866, 0., 0., 0., 1.2, 0., 0., -0.9];
+    let f = [0, 1, 3, 1, 2, 3, 2, 0, 3, 1, 0, 4, 2, 1, 4, 0, 2, 4];
+    Cage3::new(&p, &f).unwrap()
+}
+
+/// f32 storage (the grouped β = 0 kernel, and the general kernel for β > 0) against f64
+/// storage (general kernel in f64) for every mode, on cages whose vertex and face counts do
+/// and do not divide by four. A wrong sign or index in the grouped kernel moves points by
+/// a fraction of the cage size; f32 rounding moves them by about 1e-6 of it.
+#[test]
+fn f32_kernels_match_f64_storage_on_every_mode_seed_0xf32() {
+    use somigliana_core::engine::build_frame;
+    let mut cages = vec![("bipyramid", bipyramid_cage()), ("cube", cube_cage()), ("bar", bar_cage())];
+    let horse = format!("{}/../../shared/data/horse/bounding_meshb.obj", env!("CARGO_MANIFEST_DIR"));
+    if let Some((p, f)) = read_obj(&horse) {
+        cages.push(("horse", Cage3::new(&p, &f).unwrap()));
+    }
+    let mut rng = Rng(0xf32);
+    for (name, cage) in cages {
+        let any = AnyCage::D3(cage.clone());
+        let pts = random_inside(&cage, &mut rng, 40);
+        let n = pts.len() / 3;
+        let c32 = precompute(&any, Method::Somigliana, &pts, 0..n, PrecomputeOptions::default(), None).unwrap();
+        let opts = PrecomputeOptions { precision: Precision::F64, ..Default::default() };
+        let c64 = precompute(&any, Method::Somigliana, &pts, 0..n, opts, None).unwrap();
+        let q = random_quat(&mut rng);
+        let def: Vec<DVec3> = cage.verts.iter().map(|v| q * (*v * 1.3) + DVec3::new(0.4, -2.0, 1.0) + DVec3::new(rng.range(-0.2, 0.2), rng.range(-0.2, 0.2), rng.range(-0.2, 0.2)) * cage.diameter).collect();
+        for blend in [0.0, 0.5, 1.0] {
+            for (bulging, sigma) in [(Bulging::None, 0.0), (Bulging::SolidAngle, 1.0), (Bulging::SweptVolume, 0.7)] {
+                let nu = rng.range(0.0, 0.45);
+                let p = Params { nu, blend, bulging, sigma };
+                let frame = build_frame(&any, Method::Somigliana, &flat(&def), &p).unwrap();
+                assert_eq!(frame.split3.is_some(), blend == 0.0, "{name}: the grouped kernel serves exactly the β = 0 frames");
+                let (mut a, mut b) = (vec![0f32; 3 * n], vec![0f64; 3 * n]);
+                c32.apply_f32(&frame, &mut a);
+                c64.apply_f64(&frame, &mut b);
+                let worst = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((*x as f64 - y).abs()));
+                assert!(worst <= 2e-5 * cage.diameter, "{name} β {blend} {bulging:?} σ {sigma} ν {nu}: f32 deviates by {worst:e}");
+            }
+        }
+    }
+}
+
+/// The grouped storage order documented in `store`: vertices (then faces) by fours,
+/// component-major inside a group, leftovers with their numbers together; `row` undoes it.
+#[test]
+fn rows_are_stored_grouped_by_four_and_read_back_in_logical_order() {
+    use somigliana_core::store::{row_order, slot};
+    // Vertex 1, number 2 (Qzz) of a 5-vertex cage: group 0, lane 1 of the third block of four.
+    assert_eq!(slot(1, 2, 5, 9), 2 * 4 + 1);
+    // Vertex 4 is the leftover: after the group of four (36 numbers), numbers together.
+    assert_eq!(slot(4, 0, 5, 9), 36);
+    assert_eq!(slot(4, 8, 5, 9), 44);
+    // One number per element (Green, MVC) keeps the logical order.
+    assert_eq!(row_order([(1, 7), (1, 10)]), (0..17).collect::<Vec<u32>>());
+    let cage = bipyramid_cage();
+    let any = AnyCage::D3(cage.clone());
+    let x = DVec3::new(0.05, -0.02, 0.1);
+    let c = precompute(&any, Method::Somigliana, &x.to_array(), 0..1, PrecomputeOptions { precision: Precision::F64, ..Default::default() }, None).unwrap();
+    let (mut v, mut f) = (vec![0.0; 45], vec![0.0; 24]);
+    somigliana3_point(&cage.verts, &cage.faces, x, &mut v, &mut f);
+    let logical: Vec<f64> = v.iter().chain(&f).copied().collect();
+    assert_eq!(c.row(0), logical);
+    let somigliana_core::store::Data::F64(stored) = &c.data else { panic!("f64 storage") };
+    // Qxy of vertex 2 (logical 9·2 + 3) sits in group 0 at 3·4 + 2; face 5's gz (logical
+    // 45 + 4·5 + 3) is a leftover face after one group of four faces (16 numbers).
+    assert_eq!(stored[3 * 4 + 2], logical[9 * 2 + 3]);
+    assert_eq!(stored[45 + 16 + 4 + 3], logical[45 + 4 * 5 + 3]);
+}
