@@ -81,19 +81,31 @@ if (existsSync(join(horse, 'horse.obj'))) {
 cases.push({ name: 'star (public/models)', mesh: join(root, 'public/models/star.obj'), cage: join(root, 'public/models/star.cage.obj'), pose: join(root, 'public/models/star.pose-bend.obj') });
 
 let nativeBuilt = false;
-function native(dim, cagePos, faces, pts, repeats) {
-  const dir = mkdtempSync(join(tmpdir(), 'somigliana-bench-'));
-  writeFileSync(join(dir, 'cage.f64'), Buffer.from(Float64Array.from(cagePos).buffer));
-  writeFileSync(join(dir, 'faces.u32'), Buffer.from(Uint32Array.from(faces).buffer));
-  writeFileSync(join(dir, 'points.f64'), Buffer.from(Float64Array.from(pts).buffer));
+/** One native run of every method's precompute (and, given a pose, deform and stream). */
+function native(dim, dir, repeats, withPose) {
   const args = ['run', '--quiet', '--release', '--manifest-path', join(root, 'wasm-core', 'Cargo.toml'), '--example', 'bench_native', '--'];
   if (!nativeBuilt) {
     say('(compiling the native benchmark…)');
     nativeBuilt = true;
   }
-  const out = execFileSync('cargo', [...args, String(dim), join(dir, 'cage.f64'), join(dir, 'faces.u32'), join(dir, 'points.f64'), String(repeats)], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] });
+  const files = [join(dir, 'cage.f64'), join(dir, 'faces.u32'), join(dir, 'points.f64'), String(repeats)];
+  if (withPose) files.push(join(dir, 'pose.f64'));
+  const out = execFileSync('cargo', [...args, String(dim), ...files], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] });
   return Object.fromEntries(out.trim().split('\n').map((l) => JSON.parse(l)).map((r) => [r.method, r.precomputeMs]));
 }
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+const methods = ['somigliana', 'green', 'mvc'];
+
+// This machine's speed drifts by 10–30 % over seconds (shared host), so every ratio is taken
+// between measurements made back to back: wasm and native precomputes alternate round by
+// round, deformations and streams alternate pair by pair, and the figure reported is the
+// median of the per-round (per-pair) ratios. Absolute times are the best of all rounds.
+const rounds = quick ? 1 : 3;
+const pairs = quick ? 5 : 21;
 
 for (const c of cases) {
   const mesh = readObjFile(c.mesh);
@@ -111,39 +123,79 @@ for (const c of cases) {
   const V = cage.vertexCount;
   const F = cage.faceCount;
   say(`\n3D: ${c.name}: ${N} points${outside ? ` (${outside} mesh vertices outside the cage left out)` : ''}, cage ${V} vertices / ${F} faces`);
-  const reps = quick ? 1 : 2;
-  const wasm = {};
+  const dir = mkdtempSync(join(tmpdir(), 'somigliana-bench-'));
+  writeFileSync(join(dir, 'cage.f64'), Buffer.from(Float64Array.from(cageObj.positions).buffer));
+  writeFileSync(join(dir, 'faces.u32'), Buffer.from(triangles(cageObj).buffer));
+  writeFileSync(join(dir, 'points.f64'), Buffer.from(Float64Array.from(pts).buffer));
+  writeFileSync(join(dir, 'pose.f64'), Buffer.from(Float64Array.from(pose).buffer));
+
+  const wasmRounds = [];
+  const nativeRounds = [];
   const deformers = {};
-  for (const method of ['somigliana', 'green', 'mvc']) {
-    const r = best(() => lib.CageDeformer.create(cage, pts, { method }), reps);
-    wasm[method] = r.ms;
-    if (deformers[method]) deformers[method].dispose();
-    deformers[method] = r.out;
+  let nativeDeform = null;
+  for (let r = 0; r < rounds; r++) {
+    const w = {};
+    for (const method of methods) {
+      const t = best(() => lib.CageDeformer.create(cage, pts, { method }), 1);
+      w[method] = t.ms;
+      if (deformers[method]) deformers[method].dispose();
+      deformers[method] = t.out;
+    }
+    wasmRounds.push(w);
+    const n = native(3, dir, 1, r === 0);
+    if (r === 0) nativeDeform = { deformMs: n.deform, streamMs: n.stream };
+    nativeRounds.push(n);
   }
-  const nat = native(3, cageObj.positions, triangles(cageObj), pts, reps);
+  const minOf = (rs, m) => Math.min(...rs.map((x) => x[m]));
+  const wasm = Object.fromEntries(methods.map((m) => [m, minOf(wasmRounds, m)]));
+  const nat = Object.fromEntries(methods.map((m) => [m, minOf(nativeRounds, m)]));
+
   const s = deformers.somigliana;
-  const deformMs = best(() => s.deform(pose, { blend: 0 }), quick ? 3 : 10).ms;
+  // Warm up first (V8 starts wasm functions in its baseline compiler and tiers up hot ones).
+  for (let i = 0; i < 5; i++) {
+    s.deform(pose, { blend: 0 });
+    s.streamChecksum();
+  }
+  const dPairs = [];
+  for (let i = 0; i < pairs; i++) {
+    const d = best(() => s.deform(pose, { blend: 0 }), 1).ms;
+    const st = best(() => s.streamChecksum(), 1).ms;
+    dPairs.push({ d, st });
+  }
+  const deformMs = Math.min(...dPairs.map((p) => p.d));
+  const streamMs = Math.min(...dPairs.map((p) => p.st));
   const deformLocalMs = best(() => s.deform(pose, { blend: 0.5, bulging: 'swept-volume', sigma: 1 }), quick ? 2 : 5).ms;
-  const streamMs = best(() => s.streamChecksum(), quick ? 3 : 10).ms;
   const greenDeformMs = best(() => deformers.green.deform(pose), quick ? 3 : 10).ms;
   const mvcDeformMs = best(() => deformers.mvc.deform(pose), quick ? 3 : 10).ms;
   const ideal = 4 * N * (9 * V + 4 * F);
+  const perRound = (f) => median(wasmRounds.map((w, i) => f(w, nativeRounds[i])));
   const ratios = {
-    somiglianaOverGreenPrecompute: { value: wasm.somigliana / wasm.green, target: 4 },
-    somiglianaOverGreenPrecomputeNative: { value: nat.somigliana / nat.green, target: 4 },
-    wasmOverNativePrecompute: { value: wasm.somigliana / nat.somigliana, target: 1.3 },
-    deformOverStream: { value: deformMs / streamMs, target: 2 },
+    somiglianaOverGreenPrecompute: { value: perRound((w) => w.somigliana / w.green), target: 4 },
+    somiglianaOverGreenPrecomputeNative: { value: perRound((_, n) => n.somigliana / n.green), target: 4 },
+    wasmOverNativePrecompute: { value: perRound((w, n) => w.somigliana / n.somigliana), target: 1.3 },
+    deformOverStream: { value: median(dPairs.map((p) => p.d / p.st)), target: 2 },
     storedOverIdealBytes: { value: s.bytes / ideal, target: 1.1 },
   };
-  const row = { name: c.name, points: N, cageVertices: V, cageFaces: F, precomputeMs: { wasm, native: nat }, deformMs, deformLocalMs, streamMs, greenDeformMs, mvcDeformMs, storedBytes: s.bytes, ratios };
+  const spread = {
+    wasmOverNativePrecompute: wasmRounds.map((w, i) => w.somigliana / nativeRounds[i].somigliana),
+    deformOverStream: [Math.min(...dPairs.map((p) => p.d / p.st)), Math.max(...dPairs.map((p) => p.d / p.st))],
+  };
+  const row = {
+    name: c.name, points: N, cageVertices: V, cageFaces: F, rounds, pairs,
+    precomputeMs: { wasm, native: nat }, precomputeRounds: { wasm: wasmRounds, native: nativeRounds },
+    deformMs, deformLocalMs, streamMs, greenDeformMs, mvcDeformMs, native: nativeDeform,
+    storedBytes: s.bytes, ratios, spread,
+  };
   results.cases3d.push(row);
   say('method      wasm precompute ms   native ms   deform ms');
   say(`somigliana  ${wasm.somigliana.toFixed(0).padStart(18)} ${nat.somigliana.toFixed(0).padStart(11)} ${deformMs.toFixed(2).padStart(11)}   (blend 0.5 + bulging: ${deformLocalMs.toFixed(2)} ms)`);
   say(`green       ${wasm.green.toFixed(0).padStart(18)} ${nat.green.toFixed(0).padStart(11)} ${greenDeformMs.toFixed(2).padStart(11)}`);
   say(`mvc         ${wasm.mvc.toFixed(0).padStart(18)} ${nat.mvc.toFixed(0).padStart(11)} ${mvcDeformMs.toFixed(2).padStart(11)}`);
-  say(`stored ${(s.bytes / 1e6).toFixed(1)} MB; streaming them once: ${streamMs.toFixed(2)} ms`);
-  say('ratio                                   value   target');
-  for (const [k, r] of Object.entries(ratios)) say(`${k.padEnd(38)} ${r.value.toFixed(3).padStart(6)}   ≤ ${r.target}  ${r.value <= r.target ? 'ok' : 'MISSED'}`);
+  say(`stored ${(s.bytes / 1e6).toFixed(1)} MB; streaming them once: ${streamMs.toFixed(2)} ms (native: deform ${nativeDeform.deformMs.toFixed(2)} ms, stream ${nativeDeform.streamMs.toFixed(2)} ms)`);
+  say(`ratios: medians of ${rounds} alternating wasm/native rounds and of ${pairs} deform/stream pairs`);
+  say('ratio                                   value   target   spread');
+  const fmt = (xs) => (xs ? xs.map((x) => x.toFixed(2)).join(' … ') : '');
+  for (const [k, r] of Object.entries(ratios)) say(`${k.padEnd(38)} ${r.value.toFixed(3).padStart(6)}   ≤ ${String(r.target).padEnd(4)} ${r.value <= r.target ? 'ok    ' : 'MISSED'} ${fmt(k === 'deformOverStream' ? spread.deformOverStream : k === 'wasmOverNativePrecompute' ? spread.wasmOverNativePrecompute : null)}`);
   for (const d of Object.values(deformers)) d.dispose();
   cage.dispose();
 }
