@@ -367,7 +367,18 @@ impl Cage3 {
     /// Is `x` strictly inside: finite, winding number above ½, and farther than
     /// `1e-12 × diameter` from the surface?
     pub fn contains(&self, x: DVec3) -> bool {
-        x.is_finite() && self.winding_number(x) > 0.5 && self.boundary_distance(x) > 1e-12 * self.diameter
+        x.is_finite() && self.winding_number(x) > 0.5 && self.farther_than(x, 1e-12 * self.diameter)
+    }
+
+    /// Is every face farther than `eps` from `x`? Same answer as `boundary_distance(x) > eps`,
+    /// but the exact triangle distance is computed only for faces whose plane passes within
+    /// `eps` of `x` (a triangle is never closer than its plane), which is rare.
+    pub fn farther_than(&self, x: DVec3, eps: f64) -> bool {
+        self.faces.iter().all(|&[a, b, c]| {
+            let (pa, pb, pc) = (self.verts[a], self.verts[b], self.verts[c]);
+            let n = (pb - pa).cross(pc - pa);
+            n.dot(x - pa).abs() > eps * n.length() || point_triangle_distance(x, pa, pb, pc) > eps
+        })
     }
 
     /// Reads a deformed pose of this cage from flat `[x0, y0, z0, …]`, checking the length,

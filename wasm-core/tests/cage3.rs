@@ -403,3 +403,22 @@ fn boundary_distance_is_exact() {
         assert!((d - expect).abs() < 1e-14, "distance {d} vs {expect} at {x:?} (seed 0xC0FF_EE02)");
     }
 }
+
+/// The fast clearance test of `contains` answers exactly `boundary_distance(x) > eps`, also
+/// for thresholds just above and below the true distance and for points whose foot on a
+/// face plane lies outside the face (where the plane is closer than the triangle).
+#[test]
+fn farther_than_agrees_with_the_exact_distance_seed_0xfa57() {
+    let c = cube(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0));
+    let mut rng = SplitMix64(0xFA57);
+    let mut checked = 0;
+    for _ in 0..400 {
+        let x = rng.vec_in(DVec3::splat(-1.0), DVec3::splat(4.0));
+        let d = c.boundary_distance(x);
+        for eps in [d * 0.999, d * 1.001, d * 0.5, d * 2.0, 1e-12] {
+            assert_eq!(c.farther_than(x, eps), d > eps, "x {x:?}, distance {d}, eps {eps} (seed 0xFA57)");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 2000);
+}

@@ -141,7 +141,9 @@ export class CageDeformer {
     const C = 'CageDeformer.create';
     const job = startJob(cage, points, options, C);
     try {
-      guard(C, () => job.step(0xffffffff));
+      // In chunks: V8 runs a wasm function in its baseline tier until it returns, so one
+      // long call would never use the optimized code of the step loop.
+      while (guard(C, () => job.step(1024)) > 0);
       return new (ctor(this))(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
     } finally {
       job.free();
