@@ -340,11 +340,32 @@ pub fn somigliana3_point(
     face_out: &mut [f64],
 ) {
     assert_eq!(vert_out.len(), VERTEX_STRIDE * verts.len(), "vert_out length");
+    somigliana3_point_with(&face_geometries(verts, faces), faces, x, vert_out, face_out);
+}
+
+/// The point-independent geometry of every face, for [`somigliana3_point_with`].
+pub fn face_geometries(verts: &[DVec3], faces: &[[usize; 3]]) -> Vec<FaceGeometry> {
+    faces.iter().map(|f| FaceGeometry::new(verts[f[0]], verts[f[1]], verts[f[2]])).collect()
+}
+
+/// [`somigliana3_point`] with the face geometries computed once per cage
+/// ([`face_geometries`]) instead of once per point (the precompute's form).
+///
+/// # Panics
+/// If the output slices or `geoms` have the wrong lengths.
+pub fn somigliana3_point_with(
+    geoms: &[FaceGeometry],
+    faces: &[[usize; 3]],
+    x: DVec3,
+    vert_out: &mut [f64],
+    face_out: &mut [f64],
+) {
+    assert_eq!(geoms.len(), faces.len(), "one geometry per face");
     assert_eq!(face_out.len(), FACE_STRIDE * faces.len(), "face_out length");
+    assert!(vert_out.len().is_multiple_of(VERTEX_STRIDE), "vert_out length");
     vert_out.fill(0.0);
-    for (k, fc) in faces.iter().enumerate() {
-        let geom = FaceGeometry::new(verts[fc[0]], verts[fc[1]], verts[fc[2]]);
-        let c = face_contribution(&geom, x);
+    for (k, (fc, geom)) in faces.iter().zip(geoms).enumerate() {
+        let c = face_contribution(geom, x);
         for j in 0..3 {
             let o = &mut vert_out[VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE];
             for (oi, ci) in o.iter_mut().zip(&c.corner[j]) {
