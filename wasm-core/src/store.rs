@@ -1069,8 +1069,8 @@ pub struct Precompute {
     scratch_f: Vec<f64>,
     /// Stored position of each logical number of a row ([`row_order`]).
     order: Vec<u32>,
-    /// 3D Somigliana: the faces' point-independent geometry, computed once.
-    geom3: Vec<somigliana3::FaceGeometry>,
+    /// 3D Somigliana: the cage's point-independent data (face geometry, edge table).
+    prep3: Option<somigliana3::Prepared>,
 }
 
 /// Checks a flat point array: length multiple of `dim`, finite, and (for methods defined
@@ -1160,9 +1160,9 @@ impl Precompute {
             scratch_v: vec![0.0; vlen],
             scratch_f: vec![0.0; flen],
             order: row_order(layout.sections()),
-            geom3: match (cage, method) {
-                (AnyCage::D3(c), Method::Somigliana) => somigliana3::face_geometries(&c.verts, &c.faces),
-                _ => Vec::new(),
+            prep3: match (cage, method) {
+                (AnyCage::D3(c), Method::Somigliana) => Some(somigliana3::Prepared::new(&c.verts, &c.faces)),
+                _ => None,
             },
         })
     }
@@ -1185,7 +1185,8 @@ impl Precompute {
                 (AnyCage::D2(c), Method::Green) => green2::green2_point(c, DVec2::new(p[0], p[1]), v, f),
                 (AnyCage::D2(c), Method::Mvc) => mvc2::mvc2_point(&c.verts, DVec2::new(p[0], p[1]), v),
                 (AnyCage::D3(c), Method::Somigliana) => {
-                    somigliana3::somigliana3_point_with(&self.geom3, &c.faces, DVec3::new(p[0], p[1], p[2]), v, f)
+                    let prep = self.prep3.as_mut().expect("prepared with the precompute");
+                    somigliana3::somigliana3_point_with(prep, &c.faces, DVec3::new(p[0], p[1], p[2]), v, f)
                 }
                 (AnyCage::D3(c), Method::Green) => {
                     green3::green3_point(&c.verts, &c.faces, DVec3::new(p[0], p[1], p[2]), v, f)

@@ -301,3 +301,24 @@ fn rows_are_stored_grouped_by_four_and_read_back_in_logical_order() {
     assert_eq!(stored[3 * 4 + 2], logical[9 * 2 + 3]);
     assert_eq!(stored[45 + 16 + 4 + 3], logical[45 + 4 * 5 + 3]);
 }
+
+/// The precompute shares each edge's integrals between its two faces within a point (a memo
+/// renewed per point): over many points in one run its rows equal, bit for bit, those of
+/// `somigliana3_point` computing every point afresh.
+#[test]
+fn precompute_rows_equal_fresh_per_point_coordinates_seed_0xed9e() {
+    let mut rng = Rng(0xED9E);
+    for cage in [bipyramid_cage(), bar_cage()] {
+        let any = AnyCage::D3(cage.clone());
+        let pts = random_inside(&cage, &mut rng, 25);
+        let opts = PrecomputeOptions { precision: Precision::F64, ..Default::default() };
+        let c = precompute(&any, Method::Somigliana, &pts, 0..25, opts, None).unwrap();
+        let (nv, nf) = (cage.len(), cage.faces.len());
+        for (i, p) in pts.chunks_exact(3).enumerate() {
+            let (mut v, mut f) = (vec![0.0; 9 * nv], vec![0.0; 4 * nf]);
+            somigliana3_point(&cage.verts, &cage.faces, DVec3::from_slice(p), &mut v, &mut f);
+            let fresh: Vec<f64> = v.iter().chain(&f).copied().collect();
+            assert_eq!(c.row(i), fresh, "point {i} of a {nv}-vertex cage");
+        }
+    }
+}

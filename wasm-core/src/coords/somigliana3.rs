@@ -158,8 +158,54 @@ fn edge_log(lp: f64, lq: f64, len: f64, d2: f64, rp: f64, rq: f64, e11: f64) -> 
 /// Integrals of one triangle for one point `x` (see the module documentation). `x` must
 /// not lie on the closed triangle.
 #[inline]
-#[allow(clippy::needless_range_loop)] // corner and edge indices are the mathematics' own
 pub fn face_contribution(f: &FaceGeometry, x: DVec3) -> FaceContribution {
+    face_contribution_by(f, x, &mut NoEdgeCache)
+}
+
+/// Where a face finds `(E10, z)` of its edges, which are the same for the two faces of an
+/// edge whatever its direction (`E10 = ∫ dl/r`, `E30 = z/(r_P r_Q) = ∫ dl/r³`).
+trait EdgeCache {
+    fn get(&mut self, e: usize) -> Option<(f64, f64)>;
+    fn put(&mut self, e: usize, v: (f64, f64));
+}
+
+struct NoEdgeCache;
+
+impl EdgeCache for NoEdgeCache {
+    #[inline(always)]
+    fn get(&mut self, _: usize) -> Option<(f64, f64)> {
+        None
+    }
+    #[inline(always)]
+    fn put(&mut self, _: usize, _: (f64, f64)) {}
+}
+
+/// The edges of one face in a point's memo of [`Prepared`].
+struct FaceEdges<'a> {
+    ids: [u32; 3],
+    memo: &'a mut [(f64, f64)],
+    stamp: &'a mut [u32],
+    generation: u32,
+}
+
+impl EdgeCache for FaceEdges<'_> {
+    #[inline(always)]
+    fn get(&mut self, e: usize) -> Option<(f64, f64)> {
+        let id = self.ids[e] as usize;
+        (self.stamp[id] == self.generation).then(|| self.memo[id])
+    }
+    #[inline(always)]
+    fn put(&mut self, e: usize, v: (f64, f64)) {
+        let id = self.ids[e] as usize;
+        self.memo[id] = v;
+        self.stamp[id] = self.generation;
+    }
+}
+
+/// [`face_contribution`] with the edge integrals looked up in (and added to) `cache`.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // corner and edge indices are the mathematics' own
+fn face_contribution_by(f: &FaceGeometry, x: DVec3, cache: &mut impl EdgeCache) -> FaceContribution {
     let r = [f.p[0] - x, f.p[1] - x, f.p[2] - x];
     let rl = [r[0].length(), r[1].length(), r[2].length()];
     let h = r[0].dot(f.n);
@@ -198,7 +244,14 @@ pub fn face_contribution(f: &FaceGeometry, x: DVec3) -> FaceContribution {
         let (rp, rq) = (rl[ip], rl[iq]);
         let d2 = s * s + h * h;
         let e11 = len * (lp + lq) / (rp + rq);
-        let (e10, z) = edge_log(lp, lq, len, d2, rp, rq, e11);
+        let (e10, z) = match cache.get(e) {
+            Some(v) => v,
+            None => {
+                let v = edge_log(lp, lq, len, d2, rp, rq, e11);
+                cache.put(e, v);
+                v
+            }
+        };
         let inv_rr = 1.0 / (rp * rq);
         let e30 = z * inv_rr;
         let e31 = e11 * inv_rr;
@@ -299,7 +352,8 @@ pub fn face_contribution(f: &FaceGeometry, x: DVec3) -> FaceContribution {
 /// `w_i = ∫ φ_i (r × n) / r³ dσ`, `r = y − x`.
 /// `face_out.len() == 4 * faces.len()`: per face `k`, `[a_k, gx, gy, gz]` with
 /// `a_k = ∫_k 1/r dσ` and `g_k = ∫_k r (r·n_k) / r³ dσ`.
-/// Both slices are overwritten. Closed form; cost per face: one `atan2`, three `ln_1p`,
+/// Both slices are overwritten. Closed form; cost per face: one `atan2`, one `ln_1p` per
+/// cage edge (its two faces share it: see [`Prepared`]),
 /// seven square roots and a few hundred flops. `x` must lie strictly inside the cage for
 /// the partition of unity and the reproduction to hold (the integrals themselves are
 /// defined and finite everywhere off the cage).
@@ -340,32 +394,74 @@ pub fn somigliana3_point(
     face_out: &mut [f64],
 ) {
     assert_eq!(vert_out.len(), VERTEX_STRIDE * verts.len(), "vert_out length");
-    somigliana3_point_with(&face_geometries(verts, faces), faces, x, vert_out, face_out);
+    somigliana3_point_with(&mut Prepared::new(verts, faces), faces, x, vert_out, face_out);
 }
 
-/// The point-independent geometry of every face, for [`somigliana3_point_with`].
-pub fn face_geometries(verts: &[DVec3], faces: &[[usize; 3]]) -> Vec<FaceGeometry> {
-    faces.iter().map(|f| FaceGeometry::new(verts[f[0]], verts[f[1]], verts[f[2]])).collect()
+/// Point-independent data of a cage for [`somigliana3_point_with`]: every face's geometry
+/// and the cage edge of each face edge, so that the edge integrals `E10 = ∫ dl/r` and
+/// `E30 = ∫ dl/r³` (one logarithm and one division), which the two faces of an edge share,
+/// are computed once per point instead of twice.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    geoms: Vec<FaceGeometry>,
+    /// Per face, per edge `e` (from corner `e+1` to `e+2`): index of the undirected edge.
+    face_edges: Vec<[u32; 3]>,
+    /// `(E10, z)` per edge for the point of `stamp`'s generation.
+    memo: Vec<(f64, f64)>,
+    stamp: Vec<u32>,
+    generation: u32,
 }
 
-/// [`somigliana3_point`] with the face geometries computed once per cage
-/// ([`face_geometries`]) instead of once per point (the precompute's form).
+impl Prepared {
+    /// Prepares the cage (`faces` counter-clockwise seen from outside).
+    pub fn new(verts: &[DVec3], faces: &[[usize; 3]]) -> Prepared {
+        let mut ids = std::collections::HashMap::new();
+        let face_edges: Vec<[u32; 3]> = faces
+            .iter()
+            .map(|f| {
+                std::array::from_fn(|e| {
+                    let (a, b) = (f[(e + 1) % 3], f[(e + 2) % 3]);
+                    let n = ids.len() as u32;
+                    *ids.entry((a.min(b), a.max(b))).or_insert(n)
+                })
+            })
+            .collect();
+        let edges = ids.len();
+        Prepared {
+            geoms: faces.iter().map(|f| FaceGeometry::new(verts[f[0]], verts[f[1]], verts[f[2]])).collect(),
+            face_edges,
+            memo: vec![(0.0, 0.0); edges],
+            stamp: vec![0; edges],
+            generation: 0,
+        }
+    }
+}
+
+/// [`somigliana3_point`] with the cage prepared once ([`Prepared`]) instead of once per
+/// point: face geometry computed once, and each edge's integrals once per point.
 ///
 /// # Panics
-/// If the output slices or `geoms` have the wrong lengths.
+/// If the output slices have the wrong lengths or `prep` was made for other faces.
 pub fn somigliana3_point_with(
-    geoms: &[FaceGeometry],
+    prep: &mut Prepared,
     faces: &[[usize; 3]],
     x: DVec3,
     vert_out: &mut [f64],
     face_out: &mut [f64],
 ) {
-    assert_eq!(geoms.len(), faces.len(), "one geometry per face");
+    assert_eq!(prep.geoms.len(), faces.len(), "prepared for another cage");
     assert_eq!(face_out.len(), FACE_STRIDE * faces.len(), "face_out length");
     assert!(vert_out.len().is_multiple_of(VERTEX_STRIDE), "vert_out length");
+    if prep.generation == u32::MAX {
+        prep.stamp.fill(0);
+        prep.generation = 0;
+    }
+    prep.generation += 1;
+    let generation = prep.generation;
     vert_out.fill(0.0);
-    for (k, (fc, geom)) in faces.iter().zip(geoms).enumerate() {
-        let c = face_contribution(geom, x);
+    for (k, fc) in faces.iter().enumerate() {
+        let mut edges = FaceEdges { ids: prep.face_edges[k], memo: &mut prep.memo, stamp: &mut prep.stamp, generation };
+        let c = face_contribution_by(&prep.geoms[k], x, &mut edges);
         for j in 0..3 {
             let o = &mut vert_out[VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE];
             for (oi, ci) in o.iter_mut().zip(&c.corner[j]) {
