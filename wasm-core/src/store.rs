@@ -36,10 +36,14 @@
 //! which is why storage is grouped by four; per vertex this reads 6 frame numbers instead of 27
 //! and does about 20 operations instead of 27 multiply-adds, per face 2 instead of 12 (which
 //! brings the deformation of the horse from about 2× to about 1.3× the time of streaming its
-//! coordinates once). Every other case is one dot product of the row with each coefficient
-//! column, in storage order (16 f32 lanes: simd128 in wasm, SSE2 natively; three columns in
-//! one pass for rows of at most 1024 numbers); the `M` columns skip the face numbers, which
-//! add nothing to `M`.
+//! coordinates once). With β > 0 (f32) the rhs and `M(x)` use the same grouping and the
+//! structure `M = Σ_i c₁(q_i I + skew(R_i w_i)) + c₂ R_i Q_i R_iᵀ`: 72 frame numbers and
+//! multiply-adds per vertex (rhs 27, the symmetric part of `M` 36, its axial vector 9) and 12
+//! per face, instead of 108 and 12 (`somigliana3_local_row`; the horse's local deformation
+//! went from about 50 to 38 ms). Every other case (f64 storage, 2D, Green, MVC) is one dot
+//! product of the row with each coefficient column, in storage order (16 f32 lanes: simd128
+//! in wasm, SSE2 natively; three columns in one pass for rows of at most 1024 numbers); the
+//! `M` columns skip the face numbers, which add nothing to `M`.
 
 use crate::cage2::Cage2;
 use crate::cage3::Cage3;
@@ -356,6 +360,13 @@ impl Coordinates {
                     o[0] = O::from_f64(p[0] * y0 + p[3] * y1 + p[6] * y2 + c[0]);
                     o[1] = O::from_f64(p[1] * y0 + p[4] * y1 + p[7] * y2 + c[1]);
                     o[2] = O::from_f64(p[2] * y0 + p[5] * y1 + p[8] * y2 + c[2]);
+                }
+            }
+            (Data::F32(v), None) if l.method == Method::Somigliana && d == 3 && frame.local3.as_ref().is_some_and(|k| k.len() == 72 * l.vertices + 12 * l.faces) => {
+                let k = frame.local3.as_ref().expect("checked above");
+                for (row, o) in v.chunks_exact(n).zip(out.chunks_exact_mut(3)) {
+                    let acc = somigliana3_local_row(row, k, l.vertices, l.faces);
+                    finish_point(&acc, frame, o);
                 }
             }
             (Data::F32(v), _) => apply_rows(v, &frame.coef_cm32, n, frame, out),
@@ -744,6 +755,89 @@ mod lanes {
     }
 }
 
+/// Four lanes per element group: `acc[o] += Σ_j x_j · c[j·OUT + o]` over `groups` groups,
+/// where group `b` holds its stored numbers `first..first + IN` at `d + dstride·b + 4·j` and
+/// its coefficients at `c + cstride·b + 4·(cfirst + j·OUT + o)`.
+///
+/// # Safety
+/// Every address named above must hold 4 readable f32.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+unsafe fn grouped_pass<const IN: usize, const OUT: usize>(
+    d: *const f32,
+    dstride: usize,
+    first: usize,
+    c: *const f32,
+    cstride: usize,
+    cfirst: usize,
+    groups: usize,
+    acc: &mut [lanes::V; OUT],
+) {
+    for b in 0..groups {
+        let (db, cb) = (d.add(dstride * b + 4 * first), c.add(cstride * b + 4 * cfirst));
+        for j in 0..IN {
+            let x = lanes::load(db.add(4 * j));
+            for (o, a) in acc.iter_mut().enumerate() {
+                *a = lanes::madd(*a, x, lanes::load(cb.add(4 * (j * OUT + o))));
+            }
+        }
+    }
+}
+
+/// The β > 0 3D Somigliana outputs of one stored row (rhs, then `M` column-major, as the
+/// dense columns give them) from the grouped coefficients of [`Frame::local3`].
+#[inline(always)]
+fn somigliana3_local_row(row: &[f32], k: &[f32], nv: usize, nf: usize) -> [f64; 12] {
+    assert!(row.len() >= 9 * nv + 4 * nf && k.len() >= 72 * nv + 12 * nf);
+    let (vb, fb) = (nv / 4, nf / 4);
+    let z = lanes::zero();
+    let (mut rhs, mut sym, mut w) = ([z; 3], [z; 6], [z; 3]);
+    let (d, c) = (row.as_ptr(), k.as_ptr());
+    // SAFETY: vertex group b spans row[36b..36b+36] and k[288b..288b+288], face group b
+    // row[9nv+16b..+16] and k[72nv+48b..+48], all within the lengths asserted above.
+    unsafe {
+        grouped_pass::<9, 3>(d, 36, 0, c, 288, 0, vb, &mut rhs);
+        grouped_pass::<6, 6>(d, 36, 0, c, 288, 27, vb, &mut sym);
+        grouped_pass::<3, 3>(d, 36, 6, c, 288, 63, vb, &mut w);
+        grouped_pass::<4, 3>(d.add(9 * nv), 16, 0, c.add(72 * nv), 48, 0, fb, &mut rhs);
+    }
+    let (mut r, mut s, mut a) = (rhs.map(lanes::hsum), sym.map(lanes::hsum), w.map(lanes::hsum));
+    let (rv, kv) = (row[36 * vb..9 * nv].as_chunks::<9>().0, k[288 * vb..72 * nv].as_chunks::<72>().0);
+    for (x, p) in rv.iter().zip(kv) {
+        for j in 0..9 {
+            for o in 0..3 {
+                r[o] += (x[j] * p[3 * j + o]) as f64;
+            }
+        }
+        for j in 0..6 {
+            for o in 0..6 {
+                s[o] += (x[j] * p[27 + 6 * j + o]) as f64;
+            }
+        }
+        for j in 0..3 {
+            for o in 0..3 {
+                a[o] += (x[6 + j] * p[63 + 3 * j + o]) as f64;
+            }
+        }
+    }
+    let (fd, fc) = (9 * nv, 72 * nv);
+    let (rf, kf) = (row[fd + 16 * fb..fd + 4 * nf].as_chunks::<4>().0, k[fc + 48 * fb..fc + 12 * nf].as_chunks::<12>().0);
+    for (x, p) in rf.iter().zip(kf) {
+        for j in 0..4 {
+            for o in 0..3 {
+                r[o] += (x[j] * p[3 * j + o]) as f64;
+            }
+        }
+    }
+    // M = S + skew(W), S = [xx yy zz xy xz yz], skew(W) v = W × v; column-major.
+    [
+        r[0], r[1], r[2],
+        s[0], s[3] + a[2], s[4] - a[1],
+        s[3] - a[2], s[1], s[5] + a[0],
+        s[4] + a[1], s[5] - a[0], s[2],
+    ]
+}
+
 /// Per-frame coefficients: everything a deformed cage determines before touching a point.
 #[derive(Debug, Clone)]
 pub struct Frame {
@@ -766,6 +860,12 @@ pub struct Frame {
     /// by four like the rows, for `lanes::somigliana3_row`. The kernel uses the structure
     /// of `T_i = c₁ (q_i I + W_i) + c₂ Q_i` instead of a dense 3-column product.
     pub split3: Option<Vec<f32>>,
+    /// β > 0 3D Somigliana only: per vertex 72 numbers (rhs from each of the 9 stored
+    /// numbers, 27; the symmetric part of `M` from the 6 `Q` numbers, 36; the axial vector
+    /// `c₁ R_i w_i` of its antisymmetric part from the 3 `w` numbers, 9) and per face 12 (rhs
+    /// from each of the 4), grouped by four like the rows, for `somigliana3_local_row`:
+    /// 72 multiply-adds per vertex instead of the dense 108, in three short passes.
+    pub local3: Option<Vec<f32>>,
     /// Added to every output point (the deformed cage's centroid).
     pub center: [f64; 3],
     /// Without the per-point solve, the output is `post · y + center` (column-major d×d): the
@@ -794,6 +894,7 @@ impl Frame {
             coef_cm32: Vec::new(),
             m_len: if solve { sections[0].0 * sections[0].1 } else { row_len },
             split3: None,
+            local3: None,
             center,
             post,
             sections,
@@ -943,6 +1044,7 @@ impl Frame {
         // Without the solve every rotation is R: build in R's frame, then x̃ = R y + c.
         let global = DMat3::from_quat(pose.similarity.rotation);
         let mut split = vec![0f32; if solve { 0 } else { 6 * nv + 4 * nf }];
+        let mut local = vec![0f32; if solve { 72 * nv + 12 * nf } else { 0 }];
         if !solve {
             f.set_post(&global.to_cols_array());
         }
@@ -973,6 +1075,23 @@ impl Frame {
             for a in 0..3 {
                 rhs[6 + a] = cols[a].cross(u) * c1;
                 mm[6 + a] = skew3(cols[a]) * c1;
+            }
+            if solve {
+                let mut vals = [0.0f64; 72];
+                for j in 0..9 {
+                    vals[3 * j..3 * j + 3].copy_from_slice(&rhs[j].to_array());
+                }
+                for j in 0..6 {
+                    let m = &mm[j];
+                    let sym = [m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y];
+                    vals[27 + 6 * j..33 + 6 * j].copy_from_slice(&sym);
+                }
+                for j in 0..3 {
+                    vals[63 + 3 * j..66 + 3 * j].copy_from_slice(&(cols[j] * c1).to_array());
+                }
+                for (comp, x) in vals.iter().enumerate() {
+                    local[slot(i, comp, nv, 72)] = *x as f32;
+                }
             }
             for j in 0..vs {
                 let row = vs * i + j;
@@ -1005,9 +1124,16 @@ impl Frame {
                 for (comp, x) in vals.iter().enumerate() {
                     split[6 * nv + slot(k, comp, nf, 4)] = *x as f32;
                 }
+            } else {
+                let g = [a, r.x_axis * (kappa * m), r.y_axis * (kappa * m), r.z_axis * (kappa * m)];
+                for comp in 0..12 {
+                    local[72 * nv + slot(k, comp, nf, 12)] = g[comp / 3][comp % 3] as f32;
+                }
             }
         }
-        if !solve {
+        if solve {
+            f.local3 = Some(local);
+        } else {
             f.split3 = Some(split);
         }
         f.done()

@@ -237,8 +237,8 @@ fn bipyramid_cage() -> Cage3 {
     Cage3::new(&p, &f).unwrap()
 }
 
-/// f32 storage (the grouped β = 0 kernel, and the general kernel for β > 0) against f64
-/// storage (general kernel in f64) for every mode, on cages whose vertex and face counts do
+/// f32 storage (the grouped kernels for β = 0 and for β > 0) against f64 storage (the
+/// general dense kernel in f64) for every mode, on cages whose vertex and face counts do
 /// and do not divide by four. A wrong sign or index in the grouped kernel moves points by
 /// a fraction of the cage size; f32 rounding moves them by about 1e-6 of it.
 #[test]
@@ -265,6 +265,7 @@ fn f32_kernels_match_f64_storage_on_every_mode_seed_0xf32() {
                 let p = Params { nu, blend, bulging, sigma };
                 let frame = build_frame(&any, Method::Somigliana, &flat(&def), &p).unwrap();
                 assert_eq!(frame.split3.is_some(), blend == 0.0, "{name}: the grouped kernel serves exactly the β = 0 frames");
+                assert_eq!(frame.local3.is_some(), blend > 0.0, "{name}: the grouped local kernel serves exactly the β > 0 frames");
                 let (mut a, mut b) = (vec![0f32; 3 * n], vec![0f64; 3 * n]);
                 c32.apply_f32(&frame, &mut a);
                 c64.apply_f64(&frame, &mut b);
