@@ -104,7 +104,7 @@ const methods = ['somigliana', 'green', 'mvc'];
 // between measurements made back to back: wasm and native precomputes alternate round by
 // round, deformations and streams alternate pair by pair, and the figure reported is the
 // median of the per-round (per-pair) ratios. Absolute times are the best of all rounds.
-const rounds = quick ? 1 : 3;
+const rounds = quick ? 1 : 5;
 const pairs = quick ? 5 : 21;
 
 for (const c of cases) {
