@@ -35,7 +35,7 @@
 //! (`lanes::somigliana3_row`). Four vertices (faces) fill the four lanes of a SIMD vector,
 //! which is why storage is grouped by four; per vertex this reads 6 frame numbers instead of 27
 //! and does about 20 operations instead of 27 multiply-adds, per face 2 instead of 12 (which
-//! brings the deformation of the horse from about 2× to about 1.3× the time of streaming its
+//! brings the deformation of the horse from about 2× to about 1.3–1.6× the time of streaming its
 //! coordinates once). With β > 0 (f32) the rhs and `M(x)` use the same grouping and the
 //! structure `M = Σ_i c₁(q_i I + skew(R_i w_i)) + c₂ R_i Q_i R_iᵀ`: 72 frame numbers and
 //! multiply-adds per vertex (rhs 27, the symmetric part of `M` 36, its axial vector 9) and 12
