@@ -304,8 +304,8 @@ fn rows_are_stored_grouped_by_four_and_read_back_in_logical_order() {
 }
 
 /// The precompute shares each edge's integrals between its two faces within a point (a memo
-/// renewed per point): over many points in one run its rows equal, bit for bit, those of
-/// `somigliana3_point` computing every point afresh.
+/// rewritten by each edge's first face for every point): over many points in one run its rows
+/// equal, bit for bit, those of `somigliana3_point` computing every point afresh.
 #[test]
 fn precompute_rows_equal_fresh_per_point_coordinates_seed_0xed9e() {
     let mut rng = Rng(0xED9E);

@@ -180,26 +180,30 @@ impl EdgeCache for NoEdgeCache {
     fn put(&mut self, _: usize, _: (f64, f64)) {}
 }
 
-/// The edges of one face in a point's memo of [`Prepared`].
+/// The edges of one face in a point's memo of [`Prepared`]: the first face of an edge (in
+/// face order) computes its integrals, the later one reads them.
 struct FaceEdges<'a> {
-    ids: [u32; 3],
+    edges: &'a [FaceEdge; 3],
     memo: &'a mut [(f64, f64)],
-    stamp: &'a mut [u32],
-    generation: u32,
 }
 
 impl EdgeCache for FaceEdges<'_> {
     #[inline(always)]
     fn get(&mut self, e: usize) -> Option<(f64, f64)> {
-        let id = self.ids[e] as usize;
-        (self.stamp[id] == self.generation).then(|| self.memo[id])
+        let FaceEdge { id, first } = self.edges[e];
+        (!first).then(|| self.memo[id as usize])
     }
     #[inline(always)]
     fn put(&mut self, e: usize, v: (f64, f64)) {
-        let id = self.ids[e] as usize;
-        self.memo[id] = v;
-        self.stamp[id] = self.generation;
+        self.memo[self.edges[e].id as usize] = v;
     }
+}
+
+/// A face's edge: the undirected cage edge, and whether this face comes first among its faces.
+#[derive(Debug, Clone, Copy)]
+struct FaceEdge {
+    id: u32,
+    first: bool,
 }
 
 /// [`face_contribution`] with the edge integrals looked up in (and added to) `cache`.
@@ -404,35 +408,31 @@ pub fn somigliana3_point(
 #[derive(Debug, Clone)]
 pub struct Prepared {
     geoms: Vec<FaceGeometry>,
-    /// Per face, per edge `e` (from corner `e+1` to `e+2`): index of the undirected edge.
-    face_edges: Vec<[u32; 3]>,
-    /// `(E10, z)` per edge for the point of `stamp`'s generation.
+    /// Per face, per edge `e` (from corner `e+1` to `e+2`).
+    face_edges: Vec<[FaceEdge; 3]>,
+    /// `(E10, z)` per edge for the current point, written by the edge's first face.
     memo: Vec<(f64, f64)>,
-    stamp: Vec<u32>,
-    generation: u32,
 }
 
 impl Prepared {
     /// Prepares the cage (`faces` counter-clockwise seen from outside).
     pub fn new(verts: &[DVec3], faces: &[[usize; 3]]) -> Prepared {
         let mut ids = std::collections::HashMap::new();
-        let face_edges: Vec<[u32; 3]> = faces
+        let face_edges: Vec<[FaceEdge; 3]> = faces
             .iter()
             .map(|f| {
                 std::array::from_fn(|e| {
                     let (a, b) = (f[(e + 1) % 3], f[(e + 2) % 3]);
                     let n = ids.len() as u32;
-                    *ids.entry((a.min(b), a.max(b))).or_insert(n)
+                    let id = *ids.entry((a.min(b), a.max(b))).or_insert(n);
+                    FaceEdge { id, first: id == n }
                 })
             })
             .collect();
-        let edges = ids.len();
         Prepared {
             geoms: faces.iter().map(|f| FaceGeometry::new(verts[f[0]], verts[f[1]], verts[f[2]])).collect(),
             face_edges,
-            memo: vec![(0.0, 0.0); edges],
-            stamp: vec![0; edges],
-            generation: 0,
+            memo: vec![(0.0, 0.0); ids.len()],
         }
     }
 }
@@ -452,15 +452,9 @@ pub fn somigliana3_point_with(
     assert_eq!(prep.geoms.len(), faces.len(), "prepared for another cage");
     assert_eq!(face_out.len(), FACE_STRIDE * faces.len(), "face_out length");
     assert!(vert_out.len().is_multiple_of(VERTEX_STRIDE), "vert_out length");
-    if prep.generation == u32::MAX {
-        prep.stamp.fill(0);
-        prep.generation = 0;
-    }
-    prep.generation += 1;
-    let generation = prep.generation;
     vert_out.fill(0.0);
     for (k, fc) in faces.iter().enumerate() {
-        let mut edges = FaceEdges { ids: prep.face_edges[k], memo: &mut prep.memo, stamp: &mut prep.stamp, generation };
+        let mut edges = FaceEdges { edges: &prep.face_edges[k], memo: &mut prep.memo };
         let c = face_contribution_by(&prep.geoms[k], x, &mut edges);
         for j in 0..3 {
             let o = &mut vert_out[VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE];
