@@ -5,9 +5,19 @@
 import { spawn } from 'node:child_process';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { ensureBrowser } from '../tests/browser/find-browser.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const strip = (s) => s.replace(/\x1b\[[0-9;]*m/g, '');
+
+// The browser first, so that a machine without one fails at once (one line) rather than after
+// the build and the Rust tests; the suites get its path as CHROMIUM.
+try {
+  process.env.CHROMIUM = ensureBrowser();
+} catch (e) {
+  process.stderr.write(`npm test: ${e.message}\n`);
+  process.exit(1);
+}
 
 function run(name, cmd, args, count) {
   return new Promise((resolve) => {

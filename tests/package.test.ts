@@ -9,6 +9,7 @@
 // webpack (devDependencies). Installs only the tarball, three and @types/three (from the npm
 // cache when it has them).
 import { CHROMIUM_ARGS } from './browser/chromium.mjs';
+import { ensureBrowser } from './browser/find-browser.mjs';
 import { spawn } from 'node:child_process';
 import { cpSync, existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { createServer } from 'node:http';
@@ -21,7 +22,6 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = join(root, 'public', 'models');
 const bin = (name: string): string => join(root, 'node_modules', '.bin', name);
-const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 
 let tmp = '';
 let app = '';
@@ -292,7 +292,7 @@ interface PageRun {
  * console errors, failed requests, responses ≥ 400 and every requested URL. */
 async function openPage(url: string, screenshot: string): Promise<PageRun> {
   const { chromium } = await import('playwright-core');
-  const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, headless: true });
+  const browser = await chromium.launch({ executablePath: ensureBrowser(), args: CHROMIUM_ARGS, headless: true });
   try {
     const page = await browser.newPage();
     const errors: string[] = [];

@@ -15,6 +15,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { inflateSync } from 'node:zlib';
 import { chromium } from 'playwright-core';
 import { CHROMIUM_ARGS } from './chromium.mjs';
+import { ensureBrowser } from './find-browser.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const shots = join(root, 'test-results');
@@ -340,7 +341,7 @@ async function main() {
     if (vite) {
       await check('chromium starts headless', async () => {
         browser = await chromium.launch({
-          executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+          executablePath: ensureBrowser(),
           headless: true,
           args: CHROMIUM_ARGS,
         });
