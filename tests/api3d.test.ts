@@ -1,8 +1,8 @@
 // The 3D side of the TypeScript API through the real wasm core, in Node: validation of
 // triangle cages (every error code, naming the element), points and parameters, the
-// memory limit, the exact properties of spec §4 for every method and parameter
-// combination, progress/cancel/shards, the partition of unity on the sample models, and a
-// property test that malformed input never traps.
+// memory limit, the exact properties of docs/math.md#guarantees for every method and
+// parameter combination, progress/cancel/shards, the partition of unity on the sample
+// models, and a property test that malformed input never traps.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -147,7 +147,7 @@ function similarity3(p: ArrayLike<number>, { s, R, t }: Similarity): Float64Arra
 
 const METHODS: Method[] = ['somigliana', 'green', 'mvc'];
 const BULGING: Bulging[] = ['none', 'solid-angle', 'swept-volume'];
-/** Every combination of the Somigliana parameters the guarantees of spec §4 are checked for. */
+/** Every combination of the Somigliana parameters the guarantees (docs/math.md#guarantees) are checked for. */
 const COMBOS: Required<DeformParams>[] = [];
 for (const blend of [0, 0.5, 1]) for (const bulging of BULGING) for (const sigma of [0, 1.5]) for (const nu of [0, 0.3, 0.45]) COMBOS.push({ blend, bulging, sigma, nu });
 
@@ -415,7 +415,7 @@ describe('the memory limit', () => {
   });
 });
 
-describe('exact properties (spec §4 guarantees) for every method', () => {
+describe('exact properties (docs/math.md#guarantees) for every method', () => {
   const cages = (): { name: string; positions: ArrayLike<number>; faces: ArrayLike<number>; pose: Float64Array; seed: number }[] => {
     const bar = loadModel('bar');
     const ico = icosphere(1, 1.5);

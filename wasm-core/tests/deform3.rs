@@ -1,6 +1,7 @@
-//! The 3D deformation pipeline (spec §4): the similarity guarantees for every mode, the
-//! swept-volume identity, the Cayley guard, and partition of unity / reproduction on the
-//! project's model cages (public/models).
+//! The 3D deformation pipeline (docs/math.md#deformation-pipeline): the similarity
+//! guarantees for every mode, the swept-volume identity, the Cayley guard
+//! (docs/math.md#half-turn-guard), and partition of unity / reproduction on the project's
+//! model cages (public/models).
 
 #![allow(clippy::needless_range_loop)]
 

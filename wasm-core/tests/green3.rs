@@ -59,7 +59,8 @@ fn check_cage(name: &str, cage: &Cage3, seed: u64, inside: &dyn Fn(DVec3) -> boo
     println!("{name}: (pou, reproduction) random {:.1e} {:.1e}; 1e-2 {:.1e} {:.1e}; 1e-4 {:.1e} {:.1e}; 1e-6 {:.1e} {:.1e}",
         worst[0].0, worst[0].1, worst[1].0, worst[1].1, worst[2].0, worst[2].1, worst[3].0, worst[3].1);
     for (i, label) in ["random", "1e-2", "1e-4", "1e-6"].iter().enumerate() {
-        // The spec asks for 1e-9 at 1e-4 of the face size; the closed form reaches ~1e-14.
+        // docs/math.md#precision asks for 1e-9 down to 1e-4 of the face size; the closed form
+        // reaches ~1e-14.
         let tol = 1e-12;
         assert!(worst[i].0 <= tol, "{name}: partition of unity {:.2e} at {label} (seed {seed})", worst[i].0);
         assert!(worst[i].1 <= tol, "{name}: reproduction {:.2e} at {label} (seed {seed})", worst[i].1);

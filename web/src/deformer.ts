@@ -4,7 +4,7 @@ import { SomiglianaError, guard } from './errors.js';
 
 /** The deformer: Somigliana (Chen et al. 2023), Green (Lipman et al. 2008) or mean value coordinates. */
 export type Method = 'somigliana' | 'green' | 'mvc';
-/** Bulging mode of the Somigliana deformation (spec §4, step 4). */
+/** Bulging mode of the Somigliana deformation (docs/math.md#bulging). */
 export type Bulging = 'none' | 'solid-angle' | 'swept-volume';
 
 /** Somigliana parameters; Green and MVC ignore them. */
@@ -19,7 +19,7 @@ export interface DeformParams {
   sigma?: number;
 }
 
-/** The spec's defaults (the plain global variant). */
+/** The defaults of docs/math.md#deformation-pipeline (the plain global variant). */
 export const DEFAULT_PARAMS: Readonly<Required<DeformParams>> = Object.freeze({
   nu: 0.3,
   blend: 0,
