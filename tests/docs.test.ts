@@ -27,7 +27,7 @@ describe('API reference (typedoc)', () => {
 /** GitHub's anchor of a Markdown heading: lower case, punctuation other than `-` and `_`
  * dropped, each space a hyphen. */
 function slug(heading: string): string {
-  return heading.trim().toLowerCase().replace(/[^\p{L}\p{N}\s_-]/gu, '').replace(/\s/g, '-');
+  return heading.trim().toLowerCase().replace(/[^\p{L}\p{M}\p{N}\s_-]/gu, '').replace(/\s/g, '-');
 }
 
 /** The anchors of every heading of a Markdown text (outside code fences), with GitHub's
