@@ -353,28 +353,12 @@ fn counts_and_vertex_faces() {
     assert!(a.iter().all(|x| *x > 0.0));
 }
 
+/// Boundary, non-finite and inside-out cases; random points are in prop_cage.rs
+/// (`winding_number_and_contains`).
 #[test]
-fn winding_number_and_contains() {
-    let mut rng = SplitMix64(0xC0FF_EE01);
+fn winding_number_and_contains_special_points() {
     let l = l_block(1);
     let s = icosphere(2);
-    for _ in 0..400 {
-        let x = rng.vec_in(DVec3::splat(-0.5), DVec3::splat(2.5));
-        let w = l.winding_number(x);
-        let inside = l_block_inside(x);
-        assert!((w - if inside { 1.0 } else { 0.0 }).abs() < 1e-12, "L-block winding {w} at {x:?} (seed 0xC0FF_EE01)");
-        assert_eq!(l.contains(x), inside, "L-block contains at {x:?} (seed 0xC0FF_EE01)");
-        let y = rng.vec_in(DVec3::splat(-1.5), DVec3::splat(1.5));
-        let ws = s.winding_number(y);
-        let expect = if s.contains(y) { 1.0 } else { 0.0 };
-        assert!((ws - expect).abs() < 1e-12, "icosphere winding {ws} at {y:?} (seed 0xC0FF_EE01)");
-        if y.length() < 0.9 {
-            assert!(s.contains(y));
-        }
-        if y.length() > 1.0 {
-            assert!(!s.contains(y));
-        }
-    }
     // On the boundary: not contained. Non-finite: not contained.
     assert!(!l.contains(DVec3::new(1.0, 1.5, 0.5)));
     assert!(!l.contains(DVec3::new(0.5, 0.5, 0.0)));
@@ -387,38 +371,4 @@ fn winding_number_and_contains() {
     assert!((inv.winding_number(DVec3::new(0.1, -0.2, 0.3)) - 1.0).abs() < 1e-12);
 }
 
-#[test]
-fn boundary_distance_is_exact() {
-    let c = cube(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0));
-    let mut rng = SplitMix64(0xC0FF_EE02);
-    for _ in 0..200 {
-        let x = rng.vec_in(DVec3::splat(-1.0), DVec3::splat(4.0));
-        let hi = DVec3::new(1.0, 2.0, 3.0);
-        let expect = if x.cmpgt(DVec3::ZERO).all() && x.cmplt(hi).all() {
-            x.min_element().min((hi - x).min_element())
-        } else {
-            (x - x.clamp(DVec3::ZERO, hi)).length()
-        };
-        let d = c.boundary_distance(x);
-        assert!((d - expect).abs() < 1e-14, "distance {d} vs {expect} at {x:?} (seed 0xC0FF_EE02)");
-    }
-}
-
-/// The fast clearance test of `contains` answers exactly `boundary_distance(x) > eps`, also
-/// for thresholds just above and below the true distance and for points whose foot on a
-/// face plane lies outside the face (where the plane is closer than the triangle).
-#[test]
-fn farther_than_agrees_with_the_exact_distance_seed_0xfa57() {
-    let c = cube(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0));
-    let mut rng = SplitMix64(0xFA57);
-    let mut checked = 0;
-    for _ in 0..400 {
-        let x = rng.vec_in(DVec3::splat(-1.0), DVec3::splat(4.0));
-        let d = c.boundary_distance(x);
-        for eps in [d * 0.999, d * 1.001, d * 0.5, d * 2.0, 1e-12] {
-            assert_eq!(c.farther_than(x, eps), d > eps, "x {x:?}, distance {d}, eps {eps} (seed 0xFA57)");
-            checked += 1;
-        }
-    }
-    assert_eq!(checked, 2000);
-}
+// Random points for boundary_distance and farther_than: prop_cage.rs.
