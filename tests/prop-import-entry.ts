@@ -3,7 +3,7 @@
 import { readMeshFile } from '../web/demo/editor/io.ts';
 
 /** `readMeshFile` on a File made of `bytes`, as plain arrays. */
-export async function readBytes(name: string, bytes: Uint8Array): Promise<{ positions: number[]; faces: number[] }> {
+export async function readBytes(name: string, bytes: Uint8Array<ArrayBuffer>): Promise<{ positions: number[]; faces: number[] }> {
   const m = await readMeshFile(new File([bytes], name));
   return { positions: Array.from(m.positions), faces: Array.from(m.faces) };
 }
