@@ -1,8 +1,10 @@
 #!/usr/bin/env node
 // `npm test`: builds what is stale, then runs every suite — the native Rust tests
-// (cargo test) after the lints (clippy -D warnings, tsc --noEmit), the TypeScript API and CLI through the real wasm in Node (vitest), and the
-// browser tests in headless Chromium — and prints one closing line with the totals.
+// (cargo test) after the lints (clippy -D warnings, tsc --noEmit), the TypeScript API and CLI
+// through the real wasm in Node (vitest), and the page tests in headless Chromium (playwright) —
+// and prints one closing line with the totals, `total: N passed, M failed`, always the last.
 import { spawn } from 'node:child_process';
+import { readFileSync, rmSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { ensureBrowser } from '../tests/browser/find-browser.mjs';
@@ -49,10 +51,17 @@ const vitestCount = (t) => {
   const m = /Tests\s+(?:(\d+) failed\s*\|\s*)?(\d+) passed/.exec(t);
   return m ? { passed: +m[2], failed: +(m[1] ?? 0) } : { passed: 0, failed: 0 };
 };
-const plainCount = (t) => {
-  const all = [...t.matchAll(/^(\d+) passed, (\d+) failed/gm)];
-  const m = all[all.length - 1];
-  return m ? { passed: +m[1], failed: +m[2] } : { passed: 0, failed: 0 };
+// Playwright's json reporter writes its totals to this file (playwright.config.ts). A test that
+// did not run counts as failed: the page suites are serial stories, and after a failure the
+// rest of the story is skipped, not passed.
+const playwrightJson = join(root, 'test-results', 'playwright.json');
+const playwrightCount = () => {
+  try {
+    const { stats } = JSON.parse(readFileSync(playwrightJson, 'utf8'));
+    return { passed: stats.expected, failed: stats.unexpected + stats.flaky + stats.skipped };
+  } catch {
+    return { passed: 0, failed: 0 };
+  }
 };
 
 const steps = [
@@ -60,10 +69,11 @@ const steps = [
   ['lint', 'sh', ['-c', 'cargo clippy --quiet --manifest-path wasm-core/Cargo.toml --all-targets -- -D warnings && node_modules/.bin/tsc --noEmit -p tsconfig.json'], () => ({ passed: 0, failed: 0 })],
   ['rust', 'cargo', ['test', '--manifest-path', join(root, 'wasm-core', 'Cargo.toml')], cargoCount],
   ['vitest', join(root, 'node_modules', '.bin', 'vitest'), ['run'], vitestCount],
-  ['browser', process.execPath, [join(root, 'tests', 'browser', 'run.mjs')], plainCount],
+  ['browser', join(root, 'node_modules', '.bin', 'playwright'), ['test'], playwrightCount],
 ];
 
 const results = [];
+rmSync(playwrightJson, { force: true });
 for (const [name, cmd, args, count] of steps) {
   const r = await run(name, cmd, args, count);
   results.push(r);
