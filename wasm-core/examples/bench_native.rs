@@ -6,8 +6,8 @@
 use somigliana_core::cage2::Cage2;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::deform::Params;
-use somigliana_core::engine::build_frame;
-use somigliana_core::store::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
+use somigliana_core::engine::build_coefficients;
+use somigliana_core::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
 use std::time::Instant;
 
 fn read_f64(path: &str) -> Vec<f64> {
@@ -46,7 +46,7 @@ fn main() {
                 let (mut dm, mut sm) = (f64::INFINITY, f64::INFINITY);
                 for _ in 0..10 {
                     let t = Instant::now();
-                    let f = build_frame(&cage, method, &pose, &Params::default()).unwrap();
+                    let f = build_coefficients(&cage, method, Precision::F32, &pose, &Params::default()).unwrap();
                     c.apply_f32(&f, &mut out);
                     dm = dm.min(t.elapsed().as_secs_f64() * 1e3);
                     let t = Instant::now();

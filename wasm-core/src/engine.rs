@@ -1,14 +1,25 @@
-//! The high-level entry points: per-frame coefficients for any method and dimension, and
+//! The high-level entry points: one pose's coefficients for any method and dimension, and
 //! a one-call deformation of stored coordinates.
 
+use crate::cage::AnyCage;
+use crate::deform::step7::PoseCoefficients;
 use crate::deform::{params::check_nu, somigliana2::pose2, somigliana3::pose3, Params};
 use crate::error::Error;
-use crate::store::{AnyCage, Coordinates, Frame, Method};
+use crate::layout::Precision;
+use crate::method::Method;
+use crate::store::Coordinates;
 
-/// Builds the per-frame coefficients of `method` for the deformed cage `deformed`
-/// (flat, `dim` numbers per vertex, the rest cage's vertex order). Validates the
-/// parameters (Somigliana only) and the pose (vertex count, finite coordinates).
-pub fn build_frame(cage: &AnyCage, method: Method, deformed: &[f64], params: &Params) -> Result<Frame, Error> {
+/// Builds the coefficients of `method` for the deformed cage `deformed` (flat, `dim`
+/// numbers per vertex, the rest cage's vertex order), for coordinates stored in
+/// `precision`. Validates the parameters (Somigliana only) and the pose (vertex count,
+/// finite coordinates).
+pub fn build_coefficients(
+    cage: &AnyCage,
+    method: Method,
+    precision: Precision,
+    deformed: &[f64],
+    params: &Params,
+) -> Result<PoseCoefficients, Error> {
     if method == Method::Somigliana {
         params.validate()?;
     }
@@ -18,10 +29,10 @@ pub fn build_frame(cage: &AnyCage, method: Method, deformed: &[f64], params: &Pa
             match method {
                 Method::Somigliana => {
                     let pose = pose2(c, &def, params);
-                    Frame::somigliana2(c, &def, &pose, params.nu, params.blend > 0.0)
+                    PoseCoefficients::somigliana2(c, &def, &pose, params.nu, params.blend > 0.0, precision)
                 }
-                Method::Green => Frame::green2(c, &def),
-                Method::Mvc => Frame::mvc(2, deformed),
+                Method::Green => PoseCoefficients::green2(c, &def, precision),
+                Method::Mvc => PoseCoefficients::mvc(2, deformed, precision),
             }
         }
         AnyCage::D3(c) => {
@@ -29,10 +40,10 @@ pub fn build_frame(cage: &AnyCage, method: Method, deformed: &[f64], params: &Pa
             match method {
                 Method::Somigliana => {
                     let pose = pose3(c, &def, params);
-                    Frame::somigliana3(c, &def, &pose, params.nu, params.blend > 0.0)
+                    PoseCoefficients::somigliana3(c, &def, &pose, params.nu, params.blend > 0.0, precision)
                 }
-                Method::Green => Frame::green3(c, &def),
-                Method::Mvc => Frame::mvc(3, deformed),
+                Method::Green => PoseCoefficients::green3(c, &def, precision),
+                Method::Mvc => PoseCoefficients::mvc(3, deformed, precision),
             }
         }
     })
@@ -47,8 +58,8 @@ pub fn deform_f64(
     out: &mut [f64],
 ) -> Result<(), Error> {
     check_output(coords, out.len())?;
-    let frame = build_frame(cage, coords.layout.method, deformed, params)?;
-    coords.apply_f64(&frame, out);
+    let pc = build_coefficients(cage, coords.layout.method, coords.precision(), deformed, params)?;
+    coords.apply_f64(&pc, out);
     Ok(())
 }
 

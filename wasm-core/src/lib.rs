@@ -1,7 +1,8 @@
 //! # somigliana-core
 //!
-//! Cage coordinates and cage deformation in 2D and 3D, in f64, free of any wasm
-//! binding (the binding lives in [`wasm`]).
+//! Cage coordinates and cage deformation in 2D and 3D, in f64. The wasm-bindgen boundary
+//! ([`wasm`]) is compiled only with the `wasm` feature; without it this is a plain Rust
+//! library.
 //!
 //! | method | dimension | module | reference |
 //! |---|---|---|---|
@@ -10,23 +11,35 @@
 //! | Mean value coordinates | 2D | [`coords::mvc2`] | M. S. Floater, *Mean value coordinates*, CAGD 20(1), 2003 |
 //! | Mean value coordinates | 3D | [`coords::mvc3`] | T. Ju, S. Schaefer, J. Warren, *Mean value coordinates for closed triangular meshes*, SIGGRAPH 2005 |
 //!
-//! Data flow: a validated cage ([`cage2::Cage2`], [`cage3::Cage3`]) and interior points give
-//! per-point coordinates ([`store::Coordinates`], f32, ν-free layout of spec §3); a deformed
-//! cage and parameters give per-frame coefficients ([`deform`]), and each deformed point is
-//! a small dot product of its stored coordinates with those coefficients.
+//! Data flow: a validated cage ([`cage::AnyCage`] of a [`cage2::Cage2`] or [`cage3::Cage3`])
+//! and interior points give per-point coordinates ([`precompute`] → [`store::Coordinates`],
+//! f32 by default, ν-free layout of [`layout`]); a deformed cage and parameters give one
+//! pose's coefficients ([`deform`] steps 1–6, then [`deform::step7`]), and each deformed
+//! point is a small product of its stored row with those coefficients ([`apply`]).
 
 // Index loops mirror the formulas (sums over vertices, faces and matrix entries); the
 // iterator rewrites clippy suggests make them harder to check against the paper.
 #![allow(clippy::needless_range_loop)]
 
+pub mod apply;
+pub mod cage;
 pub mod cage2;
 pub mod cage3;
+pub mod codes;
 pub mod coords;
 pub mod deform;
 pub mod engine;
 pub mod error;
+pub mod intersect3;
 pub mod kernels;
+pub mod layout;
+pub mod method;
+pub mod precompute;
 pub mod store;
 pub mod wasm;
 
+pub use cage::AnyCage;
 pub use error::{CageError, Error};
+pub use layout::Precision;
+pub use method::Method;
+pub use precompute::{precompute, PrecomputeOptions};

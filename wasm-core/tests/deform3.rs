@@ -15,7 +15,7 @@ use somigliana_core::deform::somigliana3::{pose3, swept_volume};
 use somigliana_core::deform::{Bulging, Params};
 use somigliana_core::engine::deform_f64;
 use somigliana_core::kernels::kelvin::rest_traction;
-use somigliana_core::store::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
+use somigliana_core::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
 
 /// Reads `v` and triangulated `f` records of an OBJ file.
 fn read_obj(path: &str) -> Option<(Vec<f64>, Vec<u32>)> {
@@ -244,7 +244,8 @@ fn bipyramid_cage() -> Cage3 {
 /// a fraction of the cage size; f32 rounding moves them by about 1e-6 of it.
 #[test]
 fn f32_kernels_match_f64_storage_on_every_mode_seed_0xf32() {
-    use somigliana_core::engine::build_frame;
+    use somigliana_core::deform::step7::Kernel;
+    use somigliana_core::engine::build_coefficients;
     let mut cages = vec![("bipyramid", bipyramid_cage()), ("cube", cube_cage()), ("bar", bar_cage())];
     let horse = format!("{}/../../shared/data/horse/bounding_meshb.obj", env!("CARGO_MANIFEST_DIR"));
     if let Some((p, f)) = read_obj(&horse) {
@@ -264,12 +265,14 @@ fn f32_kernels_match_f64_storage_on_every_mode_seed_0xf32() {
             for (bulging, sigma) in [(Bulging::None, 0.0), (Bulging::SolidAngle, 1.0), (Bulging::SweptVolume, 0.7)] {
                 let nu = rng.range(0.0, 0.45);
                 let p = Params { nu, blend, bulging, sigma };
-                let frame = build_frame(&any, Method::Somigliana, &flat(&def), &p).unwrap();
-                assert_eq!(frame.split3.is_some(), blend == 0.0, "{name}: the grouped kernel serves exactly the β = 0 frames");
-                assert_eq!(frame.local3.is_some(), blend > 0.0, "{name}: the grouped local kernel serves exactly the β > 0 frames");
+                let f32s = build_coefficients(&any, Method::Somigliana, Precision::F32, &flat(&def), &p).unwrap();
+                let f64s = build_coefficients(&any, Method::Somigliana, Precision::F64, &flat(&def), &p).unwrap();
+                assert_eq!(matches!(f32s.kernel, Kernel::Somigliana3Global(_)), blend == 0.0, "{name}: the grouped kernel serves exactly the β = 0 frames");
+                assert_eq!(matches!(f32s.kernel, Kernel::Somigliana3Local(_)), blend > 0.0, "{name}: the grouped local kernel serves exactly the β > 0 frames");
+                assert!(matches!(f64s.kernel, Kernel::Dense(_)), "{name}: f64 storage uses the dense kernel");
                 let (mut a, mut b) = (vec![0f32; 3 * n], vec![0f64; 3 * n]);
-                c32.apply_f32(&frame, &mut a);
-                c64.apply_f64(&frame, &mut b);
+                c32.apply_f32(&f32s, &mut a);
+                c64.apply_f64(&f64s, &mut b);
                 let worst = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((*x as f64 - y).abs()));
                 assert!(worst <= 2e-5 * cage.diameter, "{name} β {blend} {bulging:?} σ {sigma} ν {nu}: f32 deviates by {worst:e}");
             }
@@ -277,11 +280,11 @@ fn f32_kernels_match_f64_storage_on_every_mode_seed_0xf32() {
     }
 }
 
-/// The grouped storage order documented in `store`: vertices (then faces) by fours,
+/// The grouped storage order documented in `layout`: vertices (then faces) by fours,
 /// component-major inside a group, leftovers with their numbers together; `row` undoes it.
 #[test]
 fn rows_are_stored_grouped_by_four_and_read_back_in_logical_order() {
-    use somigliana_core::store::{row_order, slot};
+    use somigliana_core::layout::{row_order, slot};
     // Vertex 1, number 2 (Qzz) of a 5-vertex cage: group 0, lane 1 of the third block of four.
     assert_eq!(slot(1, 2, 5, 9), 2 * 4 + 1);
     // Vertex 4 is the leftover: after the group of four (36 numbers), numbers together.

@@ -9,7 +9,7 @@ use somigliana_core::cage2::Cage2;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::deform::{Bulging, Params};
 use somigliana_core::engine::deform_f64;
-use somigliana_core::store::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
+use somigliana_core::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
 
 /// Agreement with f64 storage, relative to the cage's bounding-box diagonal (tests/golden/README.md).
 const TOL_F64: f64 = 1e-9;

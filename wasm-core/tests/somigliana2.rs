@@ -14,7 +14,7 @@ use somigliana_core::deform::{Bulging, Params};
 use somigliana_core::engine::deform_f64;
 use somigliana_core::kernels::gauss::{fixed, gauss_legendre01};
 use somigliana_core::kernels::kelvin::{displacement2, rest_traction, traction2};
-use somigliana_core::store::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
+use somigliana_core::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
 
 /// Integrates `f(y, s)` along edge a→b (s = arclength) by a 30-point Gauss–Legendre rule
 /// on a geometrically graded partition that refines towards the foot of x (piece widths

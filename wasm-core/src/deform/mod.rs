@@ -1,6 +1,6 @@
 //! The deformation pipeline of spec §4: similarity fit, rotations with blend, stretches,
 //! bulging, traction magnitudes, the equilibrium projection, and the per-point solve
-//! (the last through the per-frame coefficients of [`crate::store::Frame`]).
+//! (the last through one pose's coefficients, [`step7::PoseCoefficients`]).
 //!
 //! # References
 //! J. Chen, F. de Goes, M. Desbrun, *Somigliana Coordinates: an elasticity-derived approach
@@ -15,5 +15,6 @@ pub mod params;
 pub mod similarity;
 pub mod somigliana2;
 pub mod somigliana3;
+pub mod step7;
 
 pub use params::{Bulging, Params};

@@ -1,6 +1,6 @@
 //! Steps 1–6 of the Somigliana deformation in 2D (spec §4): everything that depends on
 //! the deformed cage but not on the points. Step 7 (per point) is the dot product of each
-//! point's stored coordinates with the coefficients of [`crate::store::Frame::somigliana2`].
+//! point's stored coordinates with the coefficients of [`super::step7::PoseCoefficients::somigliana2`].
 
 use super::linalg::{angle_between2, cayley_blend_angle, sym_pinv, wrap_angle};
 use super::params::{Bulging, Params};

@@ -1,6 +1,6 @@
 //! Steps 1–6 of the Somigliana deformation in 3D (spec §4): everything that depends on
 //! the deformed cage but not on the points. Step 7 (per point) is the dot product of each
-//! point's stored coordinates with the coefficients of [`crate::store::Frame::somigliana3`].
+//! point's stored coordinates with the coefficients of [`super::step7::PoseCoefficients::somigliana3`].
 //!
 //! Rotations are blended in Cayley space through unit quaternions (see
 //! [`super::linalg::cayley_blend`]), which keeps every step finite at relative rotations of

@@ -11,12 +11,17 @@
 //! - Every `Raw*` object owns wasm memory and must be freed with `free()` (the TypeScript
 //!   wrappers do it in `dispose()`); `RawPrecompute::finish` consumes the job.
 
+use crate::cage::AnyCage;
 use crate::cage2::Cage2;
 use crate::cage3::Cage3;
+use crate::deform::step7::PoseCoefficients;
 use crate::deform::{Bulging, Params};
-use crate::engine::{build_frame, check_output};
+use crate::engine::{build_coefficients, check_output};
 use crate::error::Error;
-use crate::store::{AnyCage, Coordinates, Frame, Method, Precision, Precompute, PrecomputeOptions};
+use crate::layout::{Layout, Precision};
+use crate::method::Method;
+use crate::precompute::{Precompute, PrecomputeOptions};
+use crate::store::Coordinates;
 use wasm_bindgen::prelude::*;
 
 fn js_err(e: Error) -> JsError {
@@ -103,7 +108,7 @@ impl RawCage {
     pub fn estimate_bytes(&self, method: u32, points: u32, precision_bytes: u32) -> Result<f64, JsError> {
         let m = Method::from_code(method).map_err(js_err)?;
         let p = precision_of(precision_bytes).map_err(js_err)?;
-        Ok(crate::store::Layout::new(&self.cage, m).estimate_bytes(points as usize, p) as f64)
+        Ok(Layout::new(&self.cage, m).estimate_bytes(points as usize, p) as f64)
     }
 }
 
@@ -181,13 +186,12 @@ impl RawPrecompute {
     }
 }
 
-/// Per-frame coefficients for one deformed cage (build once, apply to every shard).
+/// The coefficients of one pose of the deformed cage, i.e. of one animation frame (the
+/// TypeScript `DeformFrame`): build once, apply to every shard.
 #[wasm_bindgen]
 pub struct RawFrame {
-    frame: Frame,
+    coefficients: PoseCoefficients,
     method: Method,
-    dim: usize,
-    row_len: usize,
 }
 
 /// Stored coordinates of a range of points, with the cage they belong to.
@@ -254,18 +258,22 @@ impl RawCoordinates {
         Ok(())
     }
 
-    /// Builds the per-frame coefficients for a deformed cage (flat, rest vertex order).
-    /// `bulging`: 0 none, 1 solid-angle, 2 swept-volume.
+    /// Builds the coefficients of one pose of the deformed cage (flat, rest vertex order)
+    /// for coordinates like these. `bulging`: a `Bulging` code.
     pub fn frame(&self, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64) -> Result<RawFrame, JsError> {
         let p = params_of(nu, blend, bulging, sigma).map_err(js_err)?;
         let method = self.coords.layout.method;
-        let frame = build_frame(&self.cage, method, deformed, &p).map_err(js_err)?;
-        Ok(RawFrame { frame, method, dim: self.coords.layout.dim, row_len: self.coords.layout.row_len() })
+        let coefficients = build_coefficients(&self.cage, method, self.coords.precision(), deformed, &p).map_err(js_err)?;
+        Ok(RawFrame { coefficients, method })
     }
 
     fn check_frame(&self, f: &RawFrame) -> Result<(), Error> {
-        if f.method != self.coords.layout.method || f.dim != self.coords.layout.dim || f.row_len != self.coords.layout.row_len() {
+        let (l, pc) = (&self.coords.layout, &f.coefficients);
+        if f.method != l.method || pc.dim != l.dim || pc.row_len != l.row_len() {
             return Err(Error::BadArgument { message: "frame was built for other coordinates (method, dimension or cage differ)".into() });
+        }
+        if pc.precision != self.coords.precision() {
+            return Err(Error::BadArgument { message: "frame was built for coordinates of the other storage precision".into() });
         }
         Ok(())
     }
@@ -274,7 +282,7 @@ impl RawCoordinates {
     pub fn apply(&self, frame: &RawFrame, out: &mut [f32]) -> Result<(), JsError> {
         self.check_frame(frame).map_err(js_err)?;
         check_output(&self.coords, out.len()).map_err(js_err)?;
-        self.coords.apply_f32(&frame.frame, out);
+        self.coords.apply_f32(&frame.coefficients, out);
         Ok(())
     }
 
@@ -283,7 +291,7 @@ impl RawCoordinates {
     pub fn apply_f64(&self, frame: &RawFrame, out: &mut [f64]) -> Result<(), JsError> {
         self.check_frame(frame).map_err(js_err)?;
         check_output(&self.coords, out.len()).map_err(js_err)?;
-        self.coords.apply_f64(&frame.frame, out);
+        self.coords.apply_f64(&frame.coefficients, out);
         Ok(())
     }
 }
