@@ -3,7 +3,7 @@
 // browser that tests/browser/find-browser.mjs finds ($CHROMIUM, the usual locations, or Debian's
 // chromium installed as root); it never downloads one.
 //
-//   node_modules/.bin/playwright test [file or title filter]      (npm test runs it last)
+//   npm run test:browser [-- file or title filter]      (npm test runs it last)
 import { defineConfig } from '@playwright/test';
 import { availableParallelism } from 'node:os';
 import { CHROMIUM_ARGS } from './tests/browser/chromium.mjs';
