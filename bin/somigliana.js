@@ -130,9 +130,7 @@ function cageFrom(obj, path) {
     return { dim: 2, positions: pos, order: loop };
   }
   if (obj.faces.length === 0) throw new Error(`${path}: a 3D cage needs triangle faces ('f' records); found none`);
-  const tris = [];
-  for (const f of obj.faces) for (let k = 1; k + 1 < f.length; k++) tris.push(f[0], f[k], f[k + 1]);
-  return { dim: 3, positions: obj.positions, faces: Uint32Array.from(tris), order: null };
+  return { dim: 3, positions: obj.positions, faces: lib.objTriangles(obj), order: null };
 }
 
 function reorder(pos, order, dim) {

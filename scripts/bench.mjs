@@ -30,11 +30,7 @@ function readObjFile(path) {
   return lib.parseObj(readFileSync(path, 'utf8'), path);
 }
 
-function triangles(obj) {
-  const t = [];
-  for (const f of obj.faces) for (let k = 1; k + 1 < f.length; k++) t.push(f[0], f[k], f[k + 1]);
-  return Uint32Array.from(t);
-}
+const triangles = (obj) => lib.objTriangles(obj);
 
 const results = { machine: { node: process.version, cpus: (await import('node:os')).cpus().length }, cases2d: [], cases3d: [] };
 

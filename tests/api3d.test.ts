@@ -6,7 +6,7 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { Cage, CageDeformer, CageError, SomiglianaError, init, parseObj } from '../web/src/index.ts';
+import { Cage, CageDeformer, CageError, SomiglianaError, init, objTriangles, parseObj } from '../web/src/index.ts';
 import type { Bulging, DeformParams, Method } from '../web/src/index.ts';
 import { maxAbsDiff, rng, expectError } from './helpers.ts';
 
@@ -76,8 +76,7 @@ const MODELS = join(import.meta.dirname, '..', 'public', 'models');
 function loadModel(name: string): Model {
   const read = (file: string) => parseObj(readFileSync(join(MODELS, file), 'utf8'), file);
   const cage = read(`${name}.cage.obj`);
-  const faces: number[] = [];
-  for (const f of cage.faces) for (let k = 1; k + 1 < f.length; k++) faces.push(f[0], f[k], f[k + 1]);
+  const faces = Array.from(objTriangles(cage));
   return { name, cage: cage.positions, faces, mesh: read(`${name}.obj`).positions, pose: read(`${name}.pose-bend.obj`).positions };
 }
 

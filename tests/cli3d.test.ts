@@ -4,7 +4,7 @@ import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { Cage, CageDeformer, init, parseObj } from '../web/src/index.ts';
+import { Cage, CageDeformer, init, objTriangles, parseObj } from '../web/src/index.ts';
 import { runCli, writeIn } from './helpers.ts';
 import type { DeformParams, Method } from '../web/src/index.ts';
 
@@ -42,9 +42,7 @@ function editFace(text: string, k: number, edit: (idx: string[]) => string[] | n
 /** Positions and triangles of an OBJ, as the CLI reads them. */
 function cageOf(text: string): { positions: Float64Array; faces: number[] } {
   const o = parseObj(text);
-  const faces: number[] = [];
-  for (const f of o.faces) for (let k = 1; k + 1 < f.length; k++) faces.push(f[0], f[k], f[k + 1]);
-  return { positions: o.positions, faces };
+  return { positions: o.positions, faces: Array.from(objTriangles(o)) };
 }
 
 /** The `v` records of a small mesh: every `stride`-th vertex of the bar, `count` of them. */

@@ -8,7 +8,7 @@
 // `somigliana deform --mesh MESH --cage CAGE --deformed-cage DEFORMED_CAGE --out OUT`.
 import { readFileSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { init, parseObj, writeObj, Cage, SomiglianaDeformer3D } from 'somigliana';
+import { init, parseObj, writeObj, objTriangles, Cage, SomiglianaDeformer3D } from 'somigliana';
 
 const models = fileURLToPath(new URL('../../public/models/', import.meta.url));
 const [mesh = `${models}bar.obj`, cage = `${models}bar.cage.obj`, deformed = `${models}bar.pose-bend.obj`, out = 'bar-bend.obj'] =
@@ -18,10 +18,8 @@ const read = (path) => parseObj(readFileSync(path, 'utf8'), path);
 await init(); // reads the .wasm next to the package's bindings
 const meshObj = read(mesh);
 const cageObj = read(cage);
-// Cage.mesh wants triangles: fan-triangulate the cage's polygons.
-const triangles = cageObj.faces.flatMap((f) => f.slice(1, -1).flatMap((v, k) => [f[0], v, f[k + 2]]));
-
-const restCage = Cage.mesh(cageObj.positions, triangles);
+// Cage.mesh wants triangles: objTriangles fans the cage's polygons.
+const restCage = Cage.mesh(cageObj.positions, objTriangles(cageObj));
 const deformer = SomiglianaDeformer3D.create(restCage, meshObj.positions, { precision: 'f64' });
 try {
   const moved = deformer.deformF64(read(deformed).positions, { nu: 0.3, blend: 0, bulging: 'swept-volume', sigma: 0 });

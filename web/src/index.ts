@@ -11,7 +11,7 @@
  * ready on import, for bundlers that cannot load `.wasm` files).
  * @module somigliana
  */
-export { init, initSync, wasmUrl } from './wasm.js';
+export { init, initSync, wasmUrl, compileWasm } from './wasm.js';
 export { SomiglianaError, CageError } from './errors.js';
 export { Cage } from './cage.js';
 export { CageDeformer, DeformFrame, DEFAULT_PARAMS } from './deformer.js';
@@ -25,5 +25,5 @@ export {
   MVCDeformer3D,
 } from './deformers.js';
 export type { NamedDeformerOptions } from './deformers.js';
-export { parseObj, writeObj, objPositions, ObjError } from './obj.js';
+export { parseObj, writeObj, objPositions, objTriangles, ObjError } from './obj.js';
 export type { ObjData } from './obj.js';

@@ -124,3 +124,24 @@ export function objPositions(data: ObjData, dim: 2 | 3): Float64Array {
   }
   return out;
 }
+
+/**
+ * The polygons of OBJ data as triangles, 3 indices (0-based) per triangle in file order: each
+ * polygon `a b c d …` becomes the fan `a b c`, `a c d`, …, which keeps its orientation. Exact for
+ * convex polygons (what cages and most meshes hold); a concave polygon may need a finer split.
+ * Lines (`l`) are left out. `Cage.mesh` and the 3D deformers take this form.
+ */
+export function objTriangles(data: Pick<ObjData, 'faces'>): Uint32Array {
+  let count = 0;
+  for (const f of data.faces) count += Math.max(0, f.length - 2);
+  const out = new Uint32Array(3 * count);
+  let at = 0;
+  for (const f of data.faces) {
+    for (let k = 1; k + 1 < f.length; k++) {
+      out[at++] = f[0];
+      out[at++] = f[k];
+      out[at++] = f[k + 1];
+    }
+  }
+  return out;
+}

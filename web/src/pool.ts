@@ -22,7 +22,7 @@
 import { Cage } from './cage.js';
 import { CageError, SomiglianaError } from './errors.js';
 import type { DeformParams, Method } from './deformer.js';
-import { wasmUrl } from './wasm.js';
+import { compileWasm } from './wasm.js';
 import type { WorkerError, WorkerReply, WorkerRequest, WorkerStart } from './worker.js';
 
 /** Options of `DeformerPool.create`. */
@@ -52,21 +52,6 @@ export interface PoolOptions {
 export interface CageArrays {
   positions: ArrayLike<number>;
   faces: ArrayLike<number>;
-}
-
-let defaultModule: Promise<WebAssembly.Module> | null = null;
-
-/** The library's wasm compiled once for all pools of the page. */
-function compiledCore(): Promise<WebAssembly.Module> {
-  if (!defaultModule) {
-    defaultModule = (async () => {
-      const res = await fetch(wasmUrl);
-      if (!res.ok) throw new SomiglianaError('wasm-load', `DeformerPool: could not fetch ${wasmUrl.href} (HTTP ${res.status})`);
-      return WebAssembly.compile(await res.arrayBuffer());
-    })();
-    defaultModule.catch(() => (defaultModule = null));
-  }
-  return defaultModule;
 }
 
 function revive(e: WorkerError): Error {
@@ -135,7 +120,7 @@ export class DeformerPool {
     if (options.signal?.aborted) throw new SomiglianaError('cancelled', `${C}: computation cancelled`);
 
     let wasm: WebAssembly.Module | ArrayBuffer | string;
-    if (options.wasm === undefined) wasm = await compiledCore();
+    if (options.wasm === undefined) wasm = await compileWasm();
     else if (options.wasm instanceof URL) wasm = options.wasm.href;
     else wasm = options.wasm;
 
