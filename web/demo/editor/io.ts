@@ -7,7 +7,7 @@ import { PLYLoader } from 'three/examples/jsm/loaders/PLYLoader.js';
 import { STLLoader } from 'three/examples/jsm/loaders/STLLoader.js';
 import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
 import { mergeVertices } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
-import { parseObj, SomiglianaError } from '../../src/index.ts';
+import { objTriangles, parseObj, SomiglianaError } from '../../src/index.ts';
 import type { ObjData } from '../../src/index.ts';
 
 /** A triangle mesh as flat arrays; `obj` keeps the OBJ source for a faithful export. */
@@ -25,12 +25,11 @@ export class ImportError extends SomiglianaError {
   }
 }
 
-/** Triangulates OBJ polygons (fans) into flat indices. */
+/** OBJ data as a triangle mesh (polygons fanned by the library's `objTriangles`). */
 export function objToArrays(obj: ObjData, file: string): MeshArrays {
-  const faces: number[] = [];
-  for (const f of obj.faces) for (let k = 1; k + 1 < f.length; k++) faces.push(f[0], f[k], f[k + 1]);
+  const faces = objTriangles(obj);
   if (faces.length === 0) throw new ImportError('no-faces', `${file}: the OBJ file has vertices but no faces (\`f\` records)`);
-  return { positions: obj.positions, faces: Uint32Array.from(faces), obj };
+  return { positions: obj.positions, faces, obj };
 }
 
 function geometryToArrays(input: BufferGeometry, file: string): MeshArrays {
@@ -193,16 +192,4 @@ export async function writeGlb(object: Object3D): Promise<ArrayBuffer> {
   const result = await new GLTFExporter().parseAsync(object, { binary: true });
   if (!(result instanceof ArrayBuffer)) throw new Error('GLTFExporter returned JSON where a GLB was asked for');
   return result;
-}
-
-/** Saves `data` as a download named `name`. */
-export function download(name: string, data: BlobPart, type: string): void {
-  const url = URL.createObjectURL(new Blob([data], { type }));
-  const a = document.createElement('a');
-  a.href = url;
-  a.download = name;
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }

@@ -1,0 +1,387 @@
+// The editor's state and its flow: the model, the cage pose and its undo history, the selection,
+// the deformers in use, and the frame loop that deforms at most once per frame and redraws.
+// The concerns around it live in their own modules: picking.ts (handles), gizmo.ts, panel.ts,
+// files.ts (import/export), precompute.ts (the worker pools), display.ts (camera, labels, HUD),
+// keys.ts (shortcuts).
+import { PerspectiveCamera, Vector3 } from 'three';
+import { DEFAULT_PARAMS, SomiglianaError } from '../../src/index.ts';
+import type { Method } from '../../src/index.ts';
+import { View } from './view.ts';
+import { fitCamera, frameCamera, updateHud, updateLabels } from './display.ts';
+import { bindImport } from './files.ts';
+import { bindKeys } from './keys.ts';
+import { Gizmo } from './gizmo.ts';
+import type { GizmoMode } from './gizmo.ts';
+import { History } from './history.ts';
+import { meshGeometry } from './io.ts';
+import { loadBuiltin, loadModelIndex, restoreModel } from './models.ts';
+import type { Model, ModelInfo } from './models.ts';
+import { Panel } from './panel.ts';
+import { notice, showError, ui } from './page.ts';
+import { Picking } from './picking.ts';
+import { Precompute } from './precompute.ts';
+import { applyDelta, cageDelta, decodeState, loadLocal, loadStoredModel, saveLocal, stateFromUrl, urlFor } from './state.ts';
+import type { EditorParams, EditorState } from './state.ts';
+
+const DEFAULT_STATE: EditorState = {
+  model: 'bar',
+  method: 'somigliana',
+  compare: null,
+  params: { ...DEFAULT_PARAMS },
+  cage: [],
+  camera: null,
+};
+
+export class Editor {
+  readonly camera = new PerspectiveCamera(40, 1, 0.01, 1000);
+  readonly viewA: View;
+  viewB: View | null = null;
+  readonly gizmo: Gizmo;
+  readonly picking: Picking;
+  readonly precompute: Precompute;
+  panel: Panel | null = null;
+
+  models: ModelInfo[] = [];
+  model: Model | null = null;
+  /** The current cage pose (flat xyz, rest vertex order). */
+  cagePos: Float64Array = new Float64Array(0);
+  selection = new Set<number>();
+  readonly history = new History();
+  readonly params: EditorParams = { ...DEFAULT_PARAMS };
+  method: Method = 'somigliana';
+  compare: Method | null = null;
+
+  needsRender = true;
+  deformMs = 0;
+  private dirty = false;
+  private inFlight = false;
+  private frameTimes: number[] = [];
+  private saveTimer = 0;
+
+  constructor() {
+    // Listener order on the canvas: the picking's pointerdown runs in the capture phase, before
+    // TransformControls and OrbitControls; it leaves the event to the gizmo when the gizmo is hovered.
+    this.viewA = new View(ui.canvasA, this.camera, 0);
+    this.gizmo = new Gizmo(this);
+    this.picking = new Picking(this);
+    this.precompute = new Precompute(() => (this.needsRender = true));
+    this.viewA.controls.addEventListener('change', () => (this.needsRender = true));
+    this.viewA.controls.addEventListener('end', () => this.scheduleSave());
+    bindKeys(this);
+    bindImport(this);
+    this.loop();
+  }
+
+  // --- state ---------------------------------------------------------------------------------
+
+  state(): EditorState {
+    const t = this.viewA.controls.target;
+    const c = this.camera.position;
+    return {
+      model: this.model?.id ?? 'bar',
+      method: this.method,
+      compare: this.compare,
+      params: { ...this.params },
+      cage: this.model ? cageDelta(this.model.rest, this.cagePos) : [],
+      camera: [c.x, c.y, c.z, t.x, t.y, t.z],
+    };
+  }
+
+  /** Writes the state to the URL and to localStorage, a moment after the last change. */
+  scheduleSave(): void {
+    clearTimeout(this.saveTimer);
+    this.saveTimer = window.setTimeout(() => this.saveNow(), 250);
+  }
+
+  saveNow(): void {
+    if (!this.model) return;
+    const s = this.state();
+    history.replaceState(null, '', urlFor(s));
+    saveLocal(s);
+  }
+
+  // --- models and deformers ------------------------------------------------------------------
+
+  /** Opens the state of the link or of the last visit (or the sample bar), then builds the panel. */
+  async start(): Promise<void> {
+    this.models = await loadModelIndex();
+    let state = DEFAULT_STATE;
+    const saved = stateFromUrl() ?? loadLocal();
+    if (saved) {
+      try {
+        state = decodeState(saved, DEFAULT_STATE);
+      } catch (e) {
+        notice(`The saved state was ignored: ${(e as Error).message}`);
+      }
+    }
+    let custom: Model | null = null;
+    if (state.model.startsWith('custom:')) {
+      const stored = await loadStoredModel(state.model);
+      if (stored) {
+        try {
+          custom = restoreModel(stored);
+        } catch (e) {
+          showError(e);
+        }
+      }
+    }
+    if (!custom && !this.models.some((m) => m.name === state.model)) {
+      if (state.model.startsWith('custom:')) {
+        notice(`The imported model '${state.model.slice(7)}' is kept only in the browser that imported it; showing the sample bar.`, 8000);
+      }
+      state = { ...state, model: 'bar', cage: [], camera: null };
+    }
+    Object.assign(this.params, state.params);
+    this.method = state.method;
+    this.compare = state.compare;
+    this.panel = new Panel(this);
+    if (custom) {
+      await this.setModel(custom, state);
+    } else {
+      const info = this.models.find((m) => m.name === state.model)!;
+      await this.setModel(await loadBuiltin(info), state);
+    }
+  }
+
+  /** Replaces the model (its cage already validated), then computes what the views need. */
+  async setModel(model: Model, state?: EditorState): Promise<void> {
+    this.precompute.reset();
+    this.model?.cage.dispose();
+    this.model = model;
+    this.cagePos = state ? applyDelta(model.rest, state.cage) : Float64Array.from(model.rest);
+    this.history.clear();
+    this.setSelection([]);
+    const cageArrays = { positions: model.rest, faces: model.cage.faces };
+    this.viewA.setModel(meshGeometry(model.mesh), cageArrays);
+    this.viewB?.setModel(meshGeometry(model.mesh), cageArrays);
+    this.updateCageHelpers();
+    fitCamera(this, state?.camera ?? null);
+    this.panel?.showModel();
+    updateLabels(this);
+    this.needsRender = true;
+
+    const wanted: Method[] = [this.method];
+    if (this.compare && this.compare !== this.method) wanted.push(this.compare);
+    try {
+      for (const m of wanted) await this.precompute.pool(model, m);
+    } catch (e) {
+      if (!(e instanceof SomiglianaError && e.code === 'cancelled')) throw e;
+      notice('Precompute cancelled: pick a deformer to compute it again.');
+      return;
+    }
+    this.requestDeform();
+    await this.settled();
+    this.scheduleSave();
+  }
+
+  /** Switches the main deformer; keeps the previous one if the precompute fails or is cancelled. */
+  async setMethod(method: Method): Promise<void> {
+    if (!this.model) return;
+    try {
+      await this.precompute.pool(this.model, method);
+    } catch (e) {
+      this.panel?.sync();
+      if (e instanceof SomiglianaError && e.code === 'cancelled') notice('Precompute cancelled; the deformer is unchanged.');
+      else showError(e);
+      return;
+    }
+    this.method = method;
+    this.panel?.sync();
+    updateLabels(this);
+    this.requestDeform();
+    this.scheduleSave();
+    await this.settled();
+  }
+
+  /** Shows a second view with `method` beside the first (null: one view). */
+  async setCompare(method: Method | null): Promise<void> {
+    if (method && this.model) {
+      try {
+        await this.precompute.pool(this.model, method);
+      } catch (e) {
+        this.compare = null;
+        this.panel?.sync();
+        if (!(e instanceof SomiglianaError && e.code === 'cancelled')) showError(e);
+        return this.setCompare(null);
+      }
+    }
+    this.compare = method;
+    this.panel?.sync();
+    ui.canvasB.hidden = method === null;
+    ui.labelB.hidden = method === null;
+    ui.views.classList.toggle('split', method !== null);
+    if (method && !this.viewB && this.model) {
+      this.viewB = new View(ui.canvasB, this.camera, 1);
+      this.viewB.controls.target = this.viewA.controls.target;
+      this.viewB.controls.addEventListener('change', () => (this.needsRender = true));
+      this.viewB.controls.addEventListener('end', () => this.scheduleSave());
+      this.viewB.setModel(meshGeometry(this.model.mesh), { positions: this.model.rest, faces: this.model.cage.faces });
+      this.updateCageHelpers();
+    }
+    updateLabels(this);
+    this.requestDeform();
+    this.scheduleSave();
+    await this.settled();
+  }
+
+  // --- deformation and the frame loop --------------------------------------------------------
+
+  requestDeform(): void {
+    this.dirty = true;
+  }
+
+  /** At most one deformation in flight, started from the animation frame loop. */
+  private runDeform(): void {
+    const a = this.precompute.get(this.method);
+    if (!a || !this.viewA.target) return;
+    const b = this.compare ? this.precompute.get(this.compare) : undefined;
+    this.dirty = false;
+    this.inFlight = true;
+    const gen = this.precompute.generation;
+    const cage = Float64Array.from(this.cagePos);
+    const params = { ...this.params };
+    const t0 = performance.now();
+    Promise.all([a.deform(cage, params), b && this.viewB ? b.deform(cage, params) : Promise.resolve(null)])
+      .then(([pa, pb]) => {
+        if (gen !== this.precompute.generation) return;
+        this.viewA.target?.apply(pa);
+        if (pb && this.viewB?.target) this.viewB.target.apply(pb);
+        this.deformMs = performance.now() - t0;
+        this.needsRender = true;
+      })
+      .catch((e) => {
+        if (gen === this.precompute.generation) showError(e);
+      })
+      .finally(() => {
+        this.inFlight = false;
+      });
+  }
+
+  private loop(): void {
+    const tick = (now: number): void => {
+      requestAnimationFrame(tick);
+      if (this.dirty && !this.inFlight) this.runDeform();
+      const resized = this.viewA.resize() || (this.viewB?.resize() ?? false);
+      if (this.needsRender || resized) {
+        this.needsRender = false;
+        this.frameCamera();
+        this.viewA.render();
+        if (this.compare && this.viewB) this.viewB.render();
+        this.frameTimes.push(now);
+        while (this.frameTimes.length && this.frameTimes[0] < now - 1000) this.frameTimes.shift();
+        updateHud(this, this.frameTimes.length);
+      }
+    };
+    requestAnimationFrame(tick);
+  }
+
+  frameCamera(): void {
+    frameCamera(this);
+  }
+
+  /** Median wall time (ms) of `n` deformations of the current cage by the main pool, nothing drawn. */
+  async timeDeform(n: number): Promise<number> {
+    const pool = this.precompute.get(this.method);
+    if (!pool) return NaN;
+    const times: number[] = [];
+    const out = new Float32Array(3 * pool.count);
+    for (let i = 0; i < n; i++) {
+      const t0 = performance.now();
+      await pool.deform(this.cagePos, this.params, out);
+      times.push(performance.now() - t0);
+    }
+    times.sort((a, b) => a - b);
+    return times[Math.floor(times.length / 2)];
+  }
+
+  /** Resolves once no precompute or deformation is pending and the result is on screen. */
+  settled(): Promise<void> {
+    return new Promise((resolve) => {
+      let calm = 0;
+      const check = (): void => {
+        const busy = this.precompute.busy || this.dirty || this.inFlight || this.needsRender;
+        calm = busy ? 0 : calm + 1;
+        if (calm >= 2) resolve();
+        else requestAnimationFrame(check);
+      };
+      requestAnimationFrame(check);
+    });
+  }
+
+  // --- cage editing, undo and selection ------------------------------------------------------
+
+  private updateCageHelpers(): void {
+    this.viewA.cage?.setPositions(this.cagePos);
+    this.viewB?.cage?.setPositions(this.cagePos);
+    this.needsRender = true;
+  }
+
+  /** The cage moved (during an edit): redraw the cage now, the mesh at the next frame. */
+  cageMoved(): void {
+    this.updateCageHelpers();
+    this.requestDeform();
+  }
+
+  /** Ends an edit that started from `before`: one undo step, autosave. */
+  commit(before: Float64Array): void {
+    if (before.every((x, i) => x === this.cagePos[i])) return;
+    this.history.push(before);
+    this.gizmo.place();
+    this.scheduleSave();
+  }
+
+  setCage(positions: Float64Array, undoable = true): void {
+    const before = Float64Array.from(this.cagePos);
+    this.cagePos = Float64Array.from(positions);
+    this.cageMoved();
+    if (undoable) this.commit(before);
+    else this.scheduleSave();
+  }
+
+  undo(): void {
+    const prev = this.history.undo(this.cagePos);
+    if (!prev) return notice('Nothing to undo.', 1500);
+    this.restore(prev);
+  }
+
+  redo(): void {
+    const next = this.history.redo(this.cagePos);
+    if (!next) return notice('Nothing to redo.', 1500);
+    this.restore(next);
+  }
+
+  private restore(cage: Float64Array): void {
+    this.cagePos = cage;
+    this.cageMoved();
+    this.gizmo.place();
+    this.scheduleSave();
+  }
+
+  setSelection(indices: Iterable<number>): void {
+    this.selection = new Set(indices);
+    this.viewA.cage?.setSelected(this.selection);
+    this.viewB?.cage?.setSelected(this.selection);
+    this.gizmo.place();
+    this.needsRender = true;
+  }
+
+  selectAll(): void {
+    this.setSelection(Array.from({ length: this.cagePos.length / 3 }, (_, i) => i));
+  }
+
+  setGizmoMode(mode: GizmoMode): void {
+    this.gizmo.setMode(mode);
+    this.panel?.showGizmoMode(mode);
+    this.needsRender = true;
+  }
+
+  vertex(i: number): Vector3 {
+    return new Vector3(this.cagePos[3 * i], this.cagePos[3 * i + 1], this.cagePos[3 * i + 2]);
+  }
+
+  setVertex(i: number, v: Vector3): void {
+    this.cagePos[3 * i] = v.x;
+    this.cagePos[3 * i + 1] = v.y;
+    this.cagePos[3 * i + 2] = v.z;
+  }
+}

@@ -1,0 +1,41 @@
+// The editor page's elements, its error panel and its transient notices.
+import { element, errorPanel } from '../common/page.ts';
+
+const el = <T extends HTMLElement>(id: string, type: new () => T): T => element('editor', id, type);
+
+export const ui = {
+  views: el('views', HTMLDivElement),
+  canvasA: el('view', HTMLCanvasElement),
+  canvasB: el('view2', HTMLCanvasElement),
+  labelA: el('label-a', HTMLDivElement),
+  labelB: el('label-b', HTMLDivElement),
+  hud: el('hud', HTMLDivElement),
+  progress: el('progress', HTMLDivElement),
+  progressText: el('progress-text', HTMLSpanElement),
+  progressBar: el('progress-bar', HTMLProgressElement),
+  progressCancel: el('progress-cancel', HTMLButtonElement),
+  error: el('error', HTMLDivElement),
+  errorTitle: el('error-title', HTMLElement),
+  errorMessage: el('error-message', HTMLSpanElement),
+  errorClose: el('error-close', HTMLButtonElement),
+  notice: el('notice', HTMLDivElement),
+  drop: el('drop', HTMLDivElement),
+  box: el('box', HTMLDivElement),
+  file: el('file', HTMLInputElement),
+};
+
+const errors = errorPanel({ panel: ui.error, title: ui.errorTitle, message: ui.errorMessage, close: ui.errorClose });
+
+/** Shows an error in the page's error panel, with the typed error's code. */
+export const showError = errors.show;
+export const clearError = errors.hide;
+
+let noticeTimer = 0;
+
+/** A message at the bottom of the page for `ms` milliseconds. */
+export function notice(text: string, ms = 5000): void {
+  ui.notice.textContent = text;
+  ui.notice.hidden = false;
+  clearTimeout(noticeTimer);
+  noticeTimer = window.setTimeout(() => (ui.notice.hidden = true), ms);
+}

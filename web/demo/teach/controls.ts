@@ -1,0 +1,121 @@
+// The toolbar and the side panel: mode buttons, preset and content, the coordinate to show and
+// the overlays, the deformation parameters, reset and export; the cage's validation report.
+import type { Content } from './scene.ts';
+import { readDeformControls } from '../common/page.ts';
+import { measureAccuracy, updateHeat } from './coords.ts';
+import { exportPng, exportSvg } from './export.ts';
+import { PRESETS, twiceArea } from './geometry.ts';
+import { showError, ui } from './page.ts';
+import { setStep } from './steps.ts';
+import type { Teach } from './teach.ts';
+
+/** Shows whether the cage is valid, and if not, the library's error and the edges at fault. */
+export function showValidation(app: Teach): void {
+  const v = app.validation;
+  const n = app.rest.length / 2;
+  ui.validation.classList.toggle('bad', !v.ok);
+  ui.validation.classList.toggle('note', v.ok && v.reoriented);
+  if (v.ok) {
+    ui.validationTitle.textContent = `valid cage · ${n} vertices · area ${(twiceArea(app.rest) / 2).toFixed(3)}`;
+    ui.validationMessage.textContent = v.reoriented
+      ? 'Orientation fixed: the cage was drawn clockwise, so its loop is read backwards (now counter-clockwise, outward normals point out).'
+      : 'A simple polygon, counter-clockwise.';
+  } else {
+    const pairs = v.defects.crossings.map(([a, b]) => `edges ${a}–${(a + 1) % n} × ${b}–${(b + 1) % n}`);
+    const short = v.defects.shortEdges.map((k) => `edge ${k}–${(k + 1) % n} has zero length`);
+    ui.validationTitle.textContent = `CageError [${v.code}]`;
+    ui.validationMessage.textContent = `${v.message}${pairs.length || short.length ? `\nhighlighted in red: ${[...pairs, ...short].join('; ')}` : ''}\nMove the vertices (“edit rest cage”) until the cage is valid.`;
+  }
+}
+
+/** The “coordinate of” list: every vertex and edge of the cage. */
+export function fillPickOptions(app: Teach): void {
+  const n = app.rest.length / 2;
+  const opts: string[] = [];
+  for (let i = 0; i < n; i++) opts.push(`<option value="v${i}">vertex ${i}</option>`);
+  for (let k = 0; k < n; k++) opts.push(`<option value="e${k}">edge ${k}–${(k + 1) % n}</option>`);
+  ui.pick.innerHTML = opts.join('');
+  ui.pick.value = `${app.pick.kind === 'vertex' ? 'v' : 'e'}${app.pick.index}`;
+}
+
+/** Uses the user's picture (at most 1024 px on a side) as the content. */
+async function loadImage(app: Teach, file: File): Promise<void> {
+  const bitmap = await createImageBitmap(file);
+  const k = Math.min(1, 1024 / Math.max(bitmap.width, bitmap.height));
+  const c = document.createElement('canvas');
+  c.width = Math.max(1, Math.round(bitmap.width * k));
+  c.height = Math.max(1, Math.round(bitmap.height * k));
+  c.getContext('2d')!.drawImage(bitmap, 0, 0, c.width, c.height);
+  bitmap.close();
+  app.texture = { image: c, canvas: c, id: `user${Date.now()}`, width: c.width, height: c.height };
+  app.content = 'picture';
+  ui.content.value = 'picture';
+  if (app.validation.ok) app.build();
+}
+
+export function bindControls(app: Teach): void {
+  ui.modeDraw.addEventListener('click', () => app.setMode('draw'));
+  ui.modeEdit.addEventListener('click', () => {
+    if (app.mode === 'draw') app.drawing = [];
+    app.setMode('edit');
+  });
+  ui.modeDeform.addEventListener('click', () => app.setMode('deform'));
+  ui.preset.addEventListener('change', () => {
+    app.drawing = [];
+    app.mode = 'deform';
+    app.setRest(PRESETS[ui.preset.value].make());
+    app.setMode('deform');
+  });
+  ui.content.addEventListener('change', () => {
+    app.content = ui.content.value as Content;
+    app.requestFrame();
+  });
+  ui.image.addEventListener('change', () => {
+    const file = ui.image.files?.[0];
+    if (file) loadImage(app, file).catch(showError);
+  });
+  ui.pick.addEventListener('change', () => {
+    const v = ui.pick.value;
+    app.pick = { kind: v[0] === 'v' ? 'vertex' : 'edge', index: Number(v.slice(1)) };
+    updateHeat(app);
+    app.requestFrame();
+  });
+  const toggles: [HTMLInputElement, keyof Teach['overlays']][] = [
+    [ui.field, 'field'],
+    [ui.normals, 'normals'],
+    [ui.tractions, 'tractions'],
+    [ui.ghost, 'ghost'],
+  ];
+  for (const [input, key] of toggles) {
+    input.addEventListener('change', () => {
+      app.overlays[key] = input.checked;
+      app.requestFrame();
+    });
+  }
+  for (const input of [ui.nu, ui.blend, ui.sigma, ui.bulging]) {
+    input.addEventListener('input', () => {
+      const nu = app.params.nu;
+      app.params = readDeformControls(ui);
+      if (nu !== app.params.nu) {
+        measureAccuracy(app);
+        updateHeat(app);
+      }
+      app.deform();
+    });
+  }
+  ui.reset.addEventListener('click', () => {
+    app.deformed = Float64Array.from(app.rest);
+    app.deform();
+    app.requestFrame();
+  });
+  ui.exportPng.addEventListener('click', () => exportPng(app));
+  ui.exportSvg.addEventListener('click', () => exportSvg(app));
+  ui.stepPrev.addEventListener('click', () => setStep(app, app.step - 1));
+  ui.stepNext.addEventListener('click', () => setStep(app, app.step + 1));
+  window.addEventListener('keydown', (ev) => {
+    if (ev.key === 'Escape' && app.mode === 'draw') {
+      app.drawing = [];
+      app.setMode(app.validation.ok ? app.previousMode : 'edit');
+    }
+  });
+}

@@ -1,0 +1,318 @@
+// The teaching tool's state and its flow: the rest and deformed cage (validated by the library),
+// the content inside it, the three deformers' results, the mode and the explanation step, and
+// the frame loop that redraws the three panels. Around it: coords.ts (content and coordinates),
+// controls.ts (the toolbar and side panel), input.ts (the mouse on the panels), steps.ts (the
+// explanation), export.ts (PNG and SVG).
+import { Cage, CageError } from '../../src/index.ts';
+import type { Bulging, CageDeformer, Method } from '../../src/index.ts';
+import { bindControls, fillPickOptions, showValidation } from './controls.ts';
+import { buildContent, disposeDeformers } from './coords.ts';
+import { defaultPicture } from './artwork.ts';
+import { findDefects, reversed } from './geometry.ts';
+import type { Defects, GridMesh } from './geometry.ts';
+import { bindInput } from './input.ts';
+import { CanvasPainter } from './painter.ts';
+import { pose as computePose, solvePoint } from './pipeline2.ts';
+import type { Pose, V2 } from './pipeline2.ts';
+import { drawPanel } from './render.ts';
+import { METHODS } from './scene.ts';
+import type { Content, Mode, PanelData, Pick, Scene, Texture, View } from './scene.ts';
+import { buildStepButtons, updateNumbers } from './steps.ts';
+import { showError, ui } from './page.ts';
+
+const TITLES: Record<Method, string> = { mvc: 'Mean value (MVC)', green: 'Green', somigliana: 'Somigliana' };
+/** Half the side of the world box every panel shows. */
+const WORLD_HALF = 1.45;
+
+export interface Readout {
+  area: number;
+  flipped: number;
+  pou: number;
+  repro: number;
+}
+
+export interface Validation {
+  ok: boolean;
+  code: string;
+  message: string;
+  reoriented: boolean;
+  defects: Defects;
+}
+
+export interface HeatStats {
+  kind: 'vertex' | 'edge';
+  index: number;
+  min: number;
+  max: number;
+  negative: number;
+}
+
+export class Teach {
+  rest: Float64Array = new Float64Array(0);
+  deformed: Float64Array = new Float64Array(0);
+  mode: Mode = 'deform';
+  previousMode: Mode = 'deform';
+  drawing: number[] = [];
+  cursor: V2 | null = null;
+  cage: Cage | null = null;
+  validation: Validation = { ok: false, code: '', message: '', reoriented: false, defects: { crossings: [], shortEdges: [] } };
+  content: Content = 'picture';
+  /** The content: a grid mesh inside the cage, then the glyph outline's points. */
+  mesh: GridMesh | null = null;
+  points = new Float64Array(0);
+  uv: Float64Array | null = null;
+  glyphLoops: { start: number; count: number }[] = [];
+  texture: Texture & { canvas: HTMLCanvasElement };
+  deformers: Partial<Record<Method, CageDeformer>> = {};
+  /** Each method's stored coordinates of every point, `rowLength` numbers per point. */
+  rows: Partial<Record<Method, Float64Array>> = {};
+  rowLength: Partial<Record<Method, number>> = {};
+  out: Partial<Record<Method, Float64Array>> = {};
+  params = { nu: 0.3, blend: 0, bulging: 'swept-volume' as Bulging, sigma: 0 };
+  pick: Pick = { kind: 'vertex', index: 0 };
+  overlays = { field: false, normals: false, tractions: false, ghost: true };
+  step = 0;
+  pose: Pose | null = null;
+  /** The mesh point whose step 7 the explanation recomputes. */
+  probe = -1;
+  probeCheck: { x: V2; library: V2; recomputed: V2 } | null = null;
+  readouts: Partial<Record<Method, Readout>> = {};
+  heat: Partial<Record<Method, Float64Array | null>> = {};
+  heatStats: Partial<Record<Method, HeatStats | null>> = {};
+  views: Record<Method, View>;
+  /** The handle being dragged and the one under the pointer. */
+  active = -1;
+  hover = -1;
+  private framePending = false;
+  rebuildPending = false;
+  lastExport: { kind: string; bytes: number; text?: string } | null = null;
+  draws = 0;
+
+  get textureId(): string {
+    return this.texture.id;
+  }
+
+  constructor() {
+    const pic = defaultPicture();
+    this.texture = { image: pic, canvas: pic, id: 'default', width: pic.width, height: pic.height };
+    const blank = { cx: 0, cy: 0, scale: 1, width: 1, height: 1 };
+    this.views = { mvc: { ...blank }, green: { ...blank }, somigliana: { ...blank } };
+    buildStepButtons(this);
+    bindControls(this);
+    bindInput(this);
+    this.resize();
+  }
+
+  // --- the cage --------------------------------------------------------------------------------
+
+  /**
+   * Validates `rest` with the library (`Cage.polygon` throws a typed CageError) and, when it is
+   * valid, makes it the rest cage (counter-clockwise: a clockwise loop is read backwards, the
+   * deformed cage likewise) and recomputes the coordinates.
+   */
+  setRest(rest: Float64Array, deformed: Float64Array = Float64Array.from(rest)): void {
+    this.cage?.dispose();
+    this.cage = null;
+    const defects = findDefects(rest);
+    let reoriented = false;
+    try {
+      let cage = Cage.polygon(rest);
+      if (cage.reoriented) {
+        reoriented = true;
+        cage.dispose();
+        rest = reversed(rest);
+        deformed = reversed(deformed);
+        cage = Cage.polygon(rest);
+      }
+      this.cage = cage;
+      this.validation = { ok: true, code: '', message: '', reoriented, defects: { crossings: [], shortEdges: [] } };
+    } catch (e) {
+      if (!(e instanceof CageError)) throw e;
+      this.validation = { ok: false, code: e.code, message: e.message, reoriented: false, defects };
+    }
+    this.rest = rest;
+    this.deformed = deformed;
+    if (this.pick.index >= rest.length / 2) this.pick = { kind: 'vertex', index: 0 };
+    showValidation(this);
+    fillPickOptions(this);
+    if (this.validation.ok) {
+      this.build();
+    } else {
+      disposeDeformers(this);
+      this.deformed = Float64Array.from(rest);
+      if (this.mode === 'deform') this.setMode('edit');
+      this.requestFrame();
+    }
+  }
+
+  /** Triangulates the content inside the cage, computes the three methods' coordinates and deforms. */
+  build(): void {
+    if (buildContent(this)) this.deform();
+  }
+
+  // --- deformation -----------------------------------------------------------------------------
+
+  deform(): void {
+    if (!this.validation.ok || !this.mesh) return;
+    try {
+      for (const m of METHODS) {
+        const d = this.deformers[m];
+        if (d) this.out[m] = d.deformF64(this.deformed, this.params, this.out[m]?.length === this.points.length ? this.out[m] : undefined);
+      }
+    } catch (e) {
+      showError(e);
+      return;
+    }
+    this.pose = computePose(this.rest, this.deformed, this.params);
+    const som = this.out.somigliana;
+    const rows = this.rows.somigliana;
+    const len = this.rowLength.somigliana ?? 0;
+    if (som && rows && this.probe >= 0) {
+      const p = this.probe;
+      this.probeCheck = {
+        x: [this.points[2 * p], this.points[2 * p + 1]],
+        library: [som[2 * p], som[2 * p + 1]],
+        recomputed: solvePoint(rows.subarray(p * len, (p + 1) * len), this.deformed, this.pose, this.params.nu),
+      };
+    }
+    // Area change of the content mesh and fold-overs.
+    const t = this.mesh.triangles;
+    const P = this.mesh.points;
+    const area = (q: ArrayLike<number>, a: number, b: number, c: number): number =>
+      (q[2 * b] - q[2 * a]) * (q[2 * c + 1] - q[2 * a + 1]) - (q[2 * c] - q[2 * a]) * (q[2 * b + 1] - q[2 * a + 1]);
+    let rest = 0;
+    for (let k = 0; k < t.length; k += 3) rest += area(P, t[k], t[k + 1], t[k + 2]);
+    for (const m of METHODS) {
+      const o = this.out[m];
+      const r = this.readouts[m];
+      if (!o || !r) continue;
+      let now = 0;
+      let flipped = 0;
+      for (let k = 0; k < t.length; k += 3) {
+        const a = area(o, t[k], t[k + 1], t[k + 2]);
+        now += a;
+        if (a < 0) flipped++;
+      }
+      r.area = now / rest;
+      r.flipped = flipped;
+    }
+    this.requestFrame();
+  }
+
+  // --- modes -----------------------------------------------------------------------------------
+
+  setMode(mode: Mode): void {
+    if (mode === 'deform' && !this.validation.ok) return;
+    if (mode === 'draw') {
+      if (this.mode !== 'draw') this.previousMode = this.mode;
+      this.drawing = [];
+    }
+    if (mode === 'edit' && this.mode === 'deform') {
+      // Editing the rest cage starts from it: the deformation is reset.
+      this.deformed = Float64Array.from(this.rest);
+      this.deform();
+    }
+    this.mode = mode;
+    ui.modeDraw.setAttribute('aria-pressed', String(mode === 'draw'));
+    ui.modeEdit.setAttribute('aria-pressed', String(mode === 'edit'));
+    ui.modeDeform.setAttribute('aria-pressed', String(mode === 'deform'));
+    this.requestFrame();
+  }
+
+  // --- drawing ---------------------------------------------------------------------------------
+
+  resize(): void {
+    for (const m of METHODS) {
+      const c = ui.canvases[m];
+      const width = c.clientWidth;
+      const height = c.clientHeight;
+      const dpr = window.devicePixelRatio || 1;
+      c.width = Math.max(1, Math.round(width * dpr));
+      c.height = Math.max(1, Math.round(height * dpr));
+      const scale = Math.max(1e-3, Math.min(width, height - 40) / (2 * WORLD_HALF));
+      this.views[m] = { cx: width / 2, cy: 20 + (height - 20) / 2, scale, width, height };
+    }
+    this.requestFrame();
+  }
+
+  requestFrame(): void {
+    if (this.framePending) return;
+    this.framePending = true;
+    requestAnimationFrame(() => {
+      this.framePending = false;
+      if (this.rebuildPending) {
+        this.rebuildPending = false;
+        this.liveEdit();
+      }
+      this.draw();
+    });
+  }
+
+  /** While a rest vertex is dragged: validate, and recompute the coordinates when the cage is valid. */
+  private liveEdit(): void {
+    const keep = this.mode;
+    this.setRest(Float64Array.from(this.rest));
+    if (keep === 'edit') this.mode = 'edit';
+  }
+
+  scene(): Scene {
+    return {
+      mode: this.mode,
+      rest: this.rest,
+      deformed: this.deformed,
+      drawing: this.drawing,
+      cursor: this.cursor,
+      valid: this.validation.ok,
+      defects: this.validation.defects,
+      invalidMessage: this.validation.ok ? '' : `invalid cage: ${this.validation.code} — no deformation until it is fixed`,
+      content: this.content,
+      mesh: this.mesh,
+      uv: this.uv,
+      texture: this.texture,
+      glyphLoops: this.glyphLoops,
+      pick: this.pick,
+      overlays: this.overlays,
+      pose: this.pose,
+      nu: this.params.nu,
+      step: this.step,
+      somRows: this.rows.somigliana ?? null,
+      rowLength: this.rowLength.somigliana ?? 0,
+      probe: this.probe,
+      hover: this.hover,
+      active: this.active,
+      deformedProbe: this.probeCheck?.library ?? null,
+    };
+  }
+
+  panelData(m: Method): PanelData {
+    const r = this.readouts[m];
+    const readout =
+      r && this.validation.ok
+        ? `area ×${r.area.toFixed(3)}${r.flipped ? ` · ${r.flipped} flipped` : ''} · PoU err ${r.pou.toExponential(1)} · repro err ${r.repro.toExponential(1)}`
+        : '';
+    let note = '';
+    const st = this.heatStats[m];
+    if (this.overlays.field) {
+      const name = this.pick.kind === 'vertex' ? `vertex ${this.pick.index}` : `edge ${this.pick.index}`;
+      if (m === 'somigliana') note = this.pick.kind === 'vertex' ? `T of ${name}: frames (x red, y green), ellipses; violet: det < 0` : `K n⁰ of ${name} as arrows`;
+      else if (st) note = `${m === 'green' && st.kind === 'edge' ? 'ψ' : 'φ'} of ${name}: min ${st.min.toFixed(3)}, max ${st.max.toFixed(3)}${st.negative ? ` · negative at ${st.negative} points (violet)` : ' · never negative'}`;
+      else note = 'MVC has no edge coordinates';
+    }
+    return { method: m, title: TITLES[m], out: this.out[m] ?? null, readout, heat: this.overlays.field ? (this.heat[m] ?? null) : null, note };
+  }
+
+  draw(): void {
+    const scene = this.scene();
+    for (const m of METHODS) {
+      const c = ui.canvases[m];
+      const ctx = c.getContext('2d');
+      if (!ctx) continue;
+      const v = this.views[m];
+      const dpr = c.width / Math.max(1, v.width);
+      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      drawPanel(new CanvasPainter(ctx, v.width, v.height), v, scene, this.panelData(m), m === 'somigliana');
+    }
+    updateNumbers(this);
+    this.draws++;
+  }
+}
