@@ -1,6 +1,5 @@
 // What the page tests share: the vite server's URL, screenshots decoded to pixels (pngjs), the
 // colour and difference measures the checks use, and a collector of console and page errors.
-import { expect } from '@playwright/test';
 import { mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -21,9 +20,12 @@ export function baseUrl() {
   return url;
 }
 
-/** Fails the test with `message` unless `cond` holds. */
+/** Fails the test with `message` unless `cond` holds; the error points at the caller's line. */
 export function assert(cond, message) {
-  expect(cond, message).toBeTruthy();
+  if (cond) return;
+  const error = new Error(message);
+  Error.captureStackTrace(error, assert);
+  throw error;
 }
 
 /** @returns {{ width: number, height: number, channels: number, data: Uint8Array }} RGBA pixels of a PNG. */
