@@ -291,6 +291,11 @@ impl Cage3 {
         if vol.is_nan() || vol.abs() <= 1e-12 * diameter.powi(3) {
             return Err(CageError::ZeroVolume);
         }
+        // Faces that cross, touch or fold onto each other (several disjoint closed parts are fine).
+        let (pairs, count) = crate::intersect3::face_intersections(&verts, &tris, 1e-9 * diameter, 8);
+        if count > 0 {
+            return Err(CageError::FacesIntersect { pairs, count });
+        }
         let flipped = vol < 0.0;
         if flipped {
             for f in &mut tris {

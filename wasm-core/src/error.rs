@@ -36,33 +36,49 @@ pub enum CageError {
     DuplicateVertex { a: usize, b: usize },
     /// 3D: a vertex used by no face.
     UnusedVertex { vertex: usize },
+    /// 3D: faces that cross, touch, or (neighbours) fold onto each other. Lists up to 8 pairs.
+    FacesIntersect { pairs: Vec<(usize, usize)>, count: usize },
     /// 3D: the cage encloses no volume (or is not a single closed surface).
     ZeroVolume,
     /// A deformed cage must have the rest cage's vertex count.
     VertexCountMismatch { expected: usize, got: usize },
 }
 
-impl CageError {
-    /// Stable machine-readable code, mirrored by the TypeScript `CageError.code`.
-    pub fn code(&self) -> &'static str {
-        match self {
-            CageError::BadLength { .. } => "bad-length",
-            CageError::TooFewVertices { .. } => "too-few-vertices",
-            CageError::TooFewFaces { .. } => "too-few-faces",
-            CageError::NonFinite { .. } => "non-finite",
-            CageError::ZeroLengthEdge { .. } => "zero-length-edge",
-            CageError::SelfIntersection { .. } => "self-intersection",
-            CageError::IndexOutOfRange { .. } => "index-out-of-range",
-            CageError::DegenerateFace { .. } => "degenerate-face",
-            CageError::OpenEdges { .. } => "open-edges",
-            CageError::NonManifoldEdge { .. } => "non-manifold-edge",
-            CageError::InconsistentOrientation { .. } => "inconsistent-orientation",
-            CageError::DuplicateVertex { .. } => "duplicate-vertex",
-            CageError::UnusedVertex { .. } => "unused-vertex",
-            CageError::ZeroVolume => "zero-volume",
-            CageError::VertexCountMismatch { .. } => "vertex-count-mismatch",
+/// Defines [`CageError::code`] and [`CageError::CODES`] from one table, so that the list
+/// the TypeScript codes are generated from (crate::codes) cannot miss one: the match is
+/// exhaustive.
+macro_rules! cage_codes {
+    ($($($variant:ident)|+ => $code:literal,)*) => {
+        impl CageError {
+            /// Every code [`CageError::code`] returns, once each, in declaration order.
+            pub const CODES: &'static [&'static str] = &[$($code),*];
+
+            /// Stable machine-readable code, the TypeScript `CageError.code`.
+            pub fn code(&self) -> &'static str {
+                match self {
+                    $($(CageError::$variant { .. })|+ => $code,)*
+                }
+            }
         }
-    }
+    };
+}
+
+cage_codes! {
+    BadLength => "bad-length",
+    TooFewVertices => "too-few-vertices",
+    TooFewFaces => "too-few-faces",
+    NonFinite => "non-finite",
+    ZeroLengthEdge => "zero-length-edge",
+    SelfIntersection | FacesIntersect => "self-intersection",
+    IndexOutOfRange => "index-out-of-range",
+    DegenerateFace => "degenerate-face",
+    OpenEdges => "open-edges",
+    NonManifoldEdge => "non-manifold-edge",
+    InconsistentOrientation => "inconsistent-orientation",
+    DuplicateVertex => "duplicate-vertex",
+    UnusedVertex => "unused-vertex",
+    ZeroVolume => "zero-volume",
+    VertexCountMismatch => "vertex-count-mismatch",
 }
 
 impl fmt::Display for CageError {
@@ -115,6 +131,15 @@ impl fmt::Display for CageError {
             CageError::UnusedVertex { vertex } => {
                 write!(f, "cage vertex {vertex} is not used by any face")
             }
+            CageError::FacesIntersect { pairs, count } => {
+                let list: Vec<String> = pairs.iter().map(|(a, b)| format!("{a} and {b}")).collect();
+                write!(
+                    f,
+                    "cage faces intersect: {count} pair(s) of faces cross, touch or fold onto each other (faces {}{})",
+                    list.join(", "),
+                    if *count > pairs.len() { ", …" } else { "" }
+                )
+            }
             CageError::ZeroVolume => write!(f, "cage encloses no volume"),
             CageError::VertexCountMismatch { expected, got } => write!(
                 f,
@@ -157,11 +182,6 @@ impl Error {
             Error::Cancelled => "cancelled",
             Error::BadArgument { .. } => "bad-argument",
         }
-    }
-
-    /// `true` for errors of the cage itself.
-    pub fn is_cage_error(&self) -> bool {
-        matches!(self, Error::Cage(_))
     }
 }
 
