@@ -1,8 +1,9 @@
 // The TypeScript API through the real wasm core, in Node: 2D cages, the three deformers,
-// typed errors for every validation failure, and a property test that nothing traps.
+// typed errors for every validation failure (random and malformed input, random similarities:
+// tests/prop-api.test.ts).
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, CageError, SomiglianaError, init } from '../web/src/index.ts';
-import { L_SHAPE, SQUARE, maxAbsDiff, rng, similarity2, star, expectError } from './helpers.ts';
+import { L_SHAPE, SQUARE, maxAbsDiff, rng, star, expectError } from './helpers.ts';
 
 beforeAll(async () => {
   await init();
@@ -96,22 +97,7 @@ describe('2D deformers', () => {
     expect(d.bytes).toBe(28_000);
   });
 
-  it('reproduces the rest pose and maps similarities exactly, for every method (seed 7)', () => {
-    const r = rng(7);
-    for (const poly of [SQUARE, L_SHAPE, star()]) {
-      const cage = Cage.polygon(poly);
-      const pts = interior(cage, 40, 7);
-      for (const method of ['somigliana', 'green', 'mvc'] as const) {
-        const d = CageDeformer.create(cage, pts, { method, precision: 'f64' });
-        expect(maxAbsDiff(d.deformF64(poly, { blend: 0.5, sigma: 1 }), pts)).toBeLessThan(1e-9);
-        const [s, a, tx, ty] = [0.5 + 2 * r(), 6 * r() - 3, 10 * r() - 5, 10 * r() - 5];
-        const moved = d.deformF64(similarity2(poly, s, a, tx, ty), { blend: 1, sigma: 2, bulging: 'solid-angle' });
-        // Somigliana and Green are similarity invariant; MVC affine invariant.
-        expect(maxAbsDiff(moved, similarity2(pts, s, a, tx, ty))).toBeLessThan(1e-8 * s);
-        d.dispose();
-      }
-    }
-  });
+  // The rest pose and similarities for every method on random points: tests/prop-api.test.ts.
 
   it('changes ν, blend and bulging live without recomputing, and they matter', () => {
     const cage = Cage.polygon(SQUARE);
@@ -170,39 +156,4 @@ describe('2D deformers', () => {
   });
 });
 
-describe('property test: random and malformed input never traps (seed 2024)', () => {
-  it('every failure is a typed error and every success is finite', () => {
-    const r = rng(2024);
-    const weird = [NaN, Infinity, -Infinity, 0, -0, 1e308, -1e308, 1e-308, 5e-324];
-    const pick = () => (r() < 0.08 ? weird[Math.floor(r() * weird.length)] : 4 * r() - 2);
-    let ok = 0;
-    let typed = 0;
-    for (let trial = 0; trial < 400; trial++) {
-      const n = Math.floor(r() * 9);
-      const poly = Array.from({ length: 2 * n + (r() < 0.1 ? 1 : 0) }, pick);
-      if (r() < 0.2 && n > 2) poly.splice(2, 2, poly[0], poly[1]); // duplicate vertex
-      const pts = Array.from({ length: 2 * Math.floor(r() * 6) + (r() < 0.1 ? 1 : 0) }, pick);
-      const method = (['somigliana', 'green', 'mvc'] as const)[Math.floor(r() * 3)];
-      try {
-        const cage = Cage.polygon(poly);
-        const d = CageDeformer.create(cage, pts, { method });
-        const def = Array.from({ length: r() < 0.9 ? poly.length : poly.length + 2 }, (_, i) => poly[i] ?? 0).map((x) => x + (r() < 0.05 ? NaN : 0.3 * r()));
-        const params = { nu: r() < 0.1 ? 0.7 : 0.49 * r(), blend: r(), sigma: 3 * r(), bulging: (['none', 'solid-angle', 'swept-volume'] as const)[Math.floor(r() * 3)] };
-        const out = d.deform(def, params);
-        if (method !== 'mvc') for (const x of out) expect(Number.isFinite(x)).toBe(true);
-        ok++;
-        d.dispose();
-        cage.dispose();
-      } catch (e) {
-        expect(e, String(e)).toBeInstanceOf(SomiglianaError);
-        expect((e as Error).message).not.toMatch(/unreachable|RuntimeError|out of bounds/);
-        typed++;
-      }
-    }
-    expect(ok).toBeGreaterThan(10);
-    expect(typed).toBeGreaterThan(100);
-    // The module is still healthy afterwards.
-    const d = CageDeformer.create(Cage.polygon(SQUARE), [1, 1]);
-    expect(maxAbsDiff(d.deform(SQUARE), [1, 1])).toBeLessThan(1e-6);
-  });
-});
+// Random and malformed input (never a trap, only typed errors): tests/prop-api.test.ts.

@@ -1,8 +1,8 @@
 // The 3D side of the TypeScript API through the real wasm core, in Node: validation of
 // triangle cages (every error code, naming the element), points and parameters, the
 // memory limit, the exact properties of docs/math.md#guarantees for every method and
-// parameter combination, progress/cancel/shards, the partition of unity on the sample
-// models, and a property test that malformed input never traps.
+// parameter combination, progress/cancel/shards and the partition of unity on the sample
+// models (random and malformed input, random similarities: tests/prop-api.test.ts).
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -22,8 +22,6 @@ const CUBE = [0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 0, 0, 2, 2, 0, 2, 2, 2, 2, 0, 
 const CUBE_FACES = [0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7];
 const TET = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1];
 const TET_FACES = [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3];
-const OCT = [1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1];
-const OCT_FACES = [0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5];
 
 /** Every face (a, b, c) as (a, c, b). */
 function flipAll(faces: ArrayLike<number>): number[] {
@@ -109,39 +107,6 @@ function interior3(cage: Cage, count: number, seed: number): Float64Array {
     if (cage.inside(q)[0]) out.push(...q);
   }
   return Float64Array.from(out);
-}
-
-/** A uniformly random rotation (column-major 3×3) from a random unit quaternion. */
-function randomRotation(r: () => number): number[] {
-  const gauss = () => Math.sqrt(-2 * Math.log(1 - r())) * Math.cos(2 * Math.PI * r());
-  let q = [gauss(), gauss(), gauss(), gauss()];
-  const n = Math.hypot(...q);
-  q = q.map((x) => x / n);
-  const [w, x, y, z] = q;
-  // Columns of the rotation matrix of q.
-  return [
-    1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),
-    2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x),
-    2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y),
-  ];
-}
-
-interface Similarity {
-  s: number;
-  R: number[];
-  t: number[];
-}
-function randomSimilarity(r: () => number): Similarity {
-  return { s: 0.3 + 2.5 * r(), R: randomRotation(r), t: [10 * r() - 5, 10 * r() - 5, 10 * r() - 5] };
-}
-
-/** x ↦ s R x + t on flat xyz positions. */
-function similarity3(p: ArrayLike<number>, { s, R, t }: Similarity): Float64Array {
-  const out = new Float64Array(p.length);
-  for (let i = 0; i < p.length; i += 3) {
-    for (let k = 0; k < 3; k++) out[i + k] = s * (R[k] * p[i] + R[3 + k] * p[i + 1] + R[6 + k] * p[i + 2]) + t[k];
-  }
-  return out;
 }
 
 const METHODS: Method[] = ['somigliana', 'green', 'mvc'];
@@ -446,56 +411,13 @@ describe('exact properties (docs/math.md#guarantees) for every method', () => {
     }
   });
 
-  it('a similarity of the rest cage maps the points by that similarity (seed 21)', () => {
-    const r = rng(21);
-    for (const c of cages()) {
-      const cage = Cage.mesh(c.positions, c.faces);
-      const pts = interior3(cage, 25, c.seed);
-      const diam = bbox(c.positions).diameter;
-      for (const method of METHODS) {
-        const d = CageDeformer.create(cage, pts, { method, precision: 'f64' });
-        for (const params of method === 'somigliana' ? COMBOS : [{}]) {
-          const S = randomSimilarity(r);
-          const got = d.deformF64(similarity3(c.positions, S), params);
-          const err = maxAbsDiff(got, similarity3(pts, S));
-          expect(err, `${c.name} ${method} s=${S.s} ${JSON.stringify(params)}`).toBeLessThan(1e-8 * diam * Math.max(1, S.s));
-        }
-        d.dispose();
-      }
-    }
-  });
+  // A similarity of the rest cage, and the equivariance deform(S(V)) = S(deform(V)) for random
+  // similarities, every method and every parameter combination: tests/prop-api.test.ts.
 
-  it('Somigliana is equivariant: deform(S(V)) = S(deform(V)) for a generic pose (seed 31)', () => {
-    const r = rng(31);
-    for (const c of cages()) {
-      const cage = Cage.mesh(c.positions, c.faces);
-      const pts = interior3(cage, 25, c.seed);
-      const diam = bbox(c.pose).diameter;
-      const d = CageDeformer.create(cage, pts, { precision: 'f64' });
-      for (const params of COMBOS) {
-        const S = randomSimilarity(r);
-        const base = d.deformF64(c.pose, params);
-        // The pose really deforms (not a similarity), so the check is not vacuous.
-        expect(maxAbsDiff(base, pts), c.name).toBeGreaterThan(1e-3 * diam);
-        const err = maxAbsDiff(d.deformF64(similarity3(c.pose, S), params), similarity3(base, S));
-        expect(err, `${c.name} s=${S.s} ${JSON.stringify(params)}`).toBeLessThan(1e-8 * diam * Math.max(1, S.s));
-      }
-      d.dispose();
-    }
-  });
-
-  it('Green and MVC are equivariant too, and the parameters change Somigliana results (seed 32)', () => {
-    const r = rng(32);
+  it('the parameters change Somigliana results', () => {
     const bar = loadModel('bar');
     const cage = Cage.mesh(bar.cage, bar.faces);
     const pts = subset(bar.mesh, 40);
-    const diam = bbox(bar.pose).diameter;
-    for (const method of ['green', 'mvc'] as const) {
-      const d = CageDeformer.create(cage, pts, { method, precision: 'f64' });
-      const S = randomSimilarity(r);
-      const err = maxAbsDiff(d.deformF64(similarity3(bar.pose, S)), similarity3(d.deformF64(bar.pose), S));
-      expect(err, method).toBeLessThan(1e-8 * diam * Math.max(1, S.s));
-    }
     const d = CageDeformer.create(cage, pts, { precision: 'f64' });
     const base = d.deformF64(bar.pose);
     for (const p of [{ nu: 0 }, { blend: 0.5 }, { sigma: 1.5 }, { sigma: 1.5, bulging: 'solid-angle' as const }]) {
@@ -652,101 +574,4 @@ describe('face indices that are not valid u32 integers are refused', () => {
   });
 });
 
-describe('property test: random and malformed 3D input never traps (seed 4099)', () => {
-  it('every failure is a typed error and every success is finite', () => {
-    const r = rng(4099);
-    const ico = icosphere(0);
-    const bases = [
-      { p: CUBE, f: CUBE_FACES },
-      { p: TET, f: TET_FACES },
-      { p: OCT, f: OCT_FACES },
-      { p: ico.positions, f: ico.faces },
-    ];
-    const weird = [NaN, Infinity, -Infinity, 0, -0, 1e308, -1e308, 1e-308, 5e-324];
-    const hugeIndex = [-1, -2, 2 ** 31, 2 ** 32 - 1, 1e10];
-    const int = (n: number) => Math.floor(r() * n);
-    const codes = new Set<string>();
-    let ok = 0;
-    let typed = 0;
-    for (let trial = 0; trial < 1000; trial++) {
-      let p: number[];
-      let f: number[];
-      if (r() < 0.15) {
-        // Fully random: random vertex count, random faces.
-        const nv = int(10);
-        p = Array.from({ length: 3 * nv }, () => 4 * r() - 2);
-        f = Array.from({ length: 3 * int(14) }, () => int(nv + 2));
-      } else {
-        const b = bases[int(bases.length)];
-        const S = randomSimilarity(r);
-        const jitter = r() < 0.15 ? 0.8 : 0.05;
-        p = Array.from(similarity3(b.p, S), (x) => x + S.s * jitter * (r() - 0.5));
-        f = b.f.slice();
-      }
-      const nv = p.length / 3;
-      const nf = f.length / 3;
-      if (r() < 0.1) p[int(p.length)] = weird[int(weird.length)];
-      if (r() < 0.1 && f.length) f[int(f.length)] = nv + int(3); // out of range
-      if (r() < 0.06 && f.length) f[int(f.length)] = hugeIndex[int(hugeIndex.length)];
-      if (r() < 0.08 && f.length) f[int(f.length)] = int(nv); // random vertex: degenerate, open, non-manifold…
-      if (r() < 0.08 && nf) f.push(...f.slice(3 * int(nf), 3 * int(nf) + 3)); // duplicated face
-      if (r() < 0.08 && nf) f.splice(3 * int(nf), 3); // missing face
-      if (r() < 0.08 && nf) {
-        const k = int(nf); // one flipped face
-        [f[3 * k + 1], f[3 * k + 2]] = [f[3 * k + 2], f[3 * k + 1]];
-      }
-      if (r() < 0.1) f = flipAll(f); // inside-out: accepted
-      if (r() < 0.05 && nv > 1) p.splice(3, 3, p[0], p[1], p[2]); // duplicate vertex
-      if (r() < 0.05) p.push(9, 9, 9); // unused vertex
-      if (r() < 0.04) p.pop(); // bad length
-      if (r() < 0.04) f.pop();
-      const { lo, hi } = bbox(p.filter(Number.isFinite).length ? p : [0, 0, 0]);
-      const pick = (k: number) => (r() < 0.02 ? weird[int(weird.length)] : lo[k] + (hi[k] - lo[k]) * (1.4 * r() - 0.2));
-      const method = METHODS[int(3)];
-      try {
-        const cage = Cage.mesh(p, f);
-        // Random points in and around the bounding box; mostly only those inside.
-        const wild = r() < 0.3;
-        const pts: number[] = [];
-        for (let tries = 0, n = int(7); pts.length < 3 * n && tries < 100; tries++) {
-          const q = [pick(0), pick(1), pick(2)];
-          if (wild || (q.every(Number.isFinite) && cage.inside(q)[0])) pts.push(...q);
-        }
-        if (r() < 0.03) pts.push(0.5);
-        const d = CageDeformer.create(cage, pts, { method, precision: r() < 0.5 ? 'f32' : 'f64' });
-        const len = r() < 0.9 ? cage.positions.length : cage.positions.length + 3 * (int(3) - 1);
-        const size = bbox(cage.positions).diameter;
-        const def = Array.from({ length: len }, (_, i) => (cage.positions[i] ?? 0) + (r() < 0.02 ? NaN : 0.3 * (r() - 0.5)) * size);
-        const params = {
-          nu: r() < 0.08 ? 0.7 : 0.49 * r(),
-          blend: r() < 0.05 ? -1 : r(),
-          sigma: r() < 0.05 ? -2 : 3 * r(),
-          bulging: BULGING[int(3)],
-        };
-        const out = r() < 0.5 ? d.deform(def, params) : d.deformF64(def, params);
-        expect(out.length).toBe(pts.length);
-        if (method !== 'mvc') for (const x of out) expect(Number.isFinite(x), `${method} ${JSON.stringify(params)}`).toBe(true);
-        ok++;
-        d.dispose();
-        cage.dispose();
-      } catch (e) {
-        expect(e, String(e)).toBeInstanceOf(SomiglianaError);
-        expect((e as Error).message).not.toMatch(/unreachable|RuntimeError|out of bounds|panicked/);
-        codes.add((e as SomiglianaError).code);
-        typed++;
-      }
-    }
-    expect(ok).toBeGreaterThan(150);
-    expect(typed).toBeGreaterThan(500);
-    // The generator reaches every kind of failure.
-    for (const code of ['bad-length', 'non-finite', 'index-out-of-range', 'degenerate-face', 'open-edges', 'non-manifold-edge', 'inconsistent-orientation', 'duplicate-vertex', 'unused-vertex', 'too-few-vertices', 'points-outside', 'bad-points', 'invalid-parameter', 'vertex-count-mismatch']) {
-      expect(codes, code).toContain(code);
-    }
-    // The module is still healthy afterwards.
-    const cage = Cage.mesh(CUBE, CUBE_FACES);
-    for (const method of METHODS) {
-      const d = CageDeformer.create(cage, [1, 1, 1, 0.5, 1.5, 0.25], { method, precision: 'f64' });
-      expect(maxAbsDiff(d.deformF64(CUBE, { blend: 0.5, sigma: 1 }), [1, 1, 1, 0.5, 1.5, 0.25])).toBeLessThan(1e-9);
-    }
-  });
-});
+// Random and malformed 3D input (never a trap, only typed errors): tests/prop-api.test.ts.

@@ -43,6 +43,7 @@ export const HANG_MS = Number(process.env.PROP_HANG_MS ?? 20_000);
 const WORKER_SOURCE = `
 import { parentPort, workerData } from 'node:worker_threads';
 const mod = await import(workerData.module);
+if (workerData.setup) await mod[workerData.setup.fn](...workerData.setup.args);
 parentPort.on('message', async ({ id, fn, args }) => {
   try {
     const value = await mod[fn](...args);
@@ -68,9 +69,15 @@ export class BoundedModule {
   private dir = '';
   private file = '';
 
+  /**
+   * @param entry the module (TypeScript or JavaScript) whose exports `call` runs
+   * @param external imports left to Node (e.g. packages with their own files)
+   * @param setup an export run once in each new worker before the first call
+   */
   constructor(
     private readonly entry: string,
     private readonly external: (string | RegExp)[] = [],
+    private readonly setup?: { fn: string; args: unknown[] },
   ) {}
 
   /** Bundles the entry module; call once (in `beforeAll`). */
@@ -85,7 +92,7 @@ export class BoundedModule {
 
   private start(): Promise<void> {
     if (!this.ready) {
-      const w = new Worker(WORKER_SOURCE, { eval: true, workerData: { module: pathToFileURL(this.file).href } });
+      const w = new Worker(WORKER_SOURCE, { eval: true, workerData: { module: pathToFileURL(this.file).href, setup: this.setup } });
       this.worker = w;
       this.ready = new Promise((resolve, reject) => {
         const onMessage = (m: { ready?: boolean }) => {
