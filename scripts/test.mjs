@@ -66,7 +66,7 @@ const playwrightCount = () => {
 
 const steps = [
   ['build', process.execPath, [join(root, 'scripts', 'build.mjs')], () => ({ passed: 0, failed: 0 })],
-  ['lint', 'sh', ['-c', 'cargo clippy --quiet --manifest-path wasm-core/Cargo.toml --all-targets -- -D warnings && node_modules/.bin/tsc --noEmit -p tsconfig.json'], () => ({ passed: 0, failed: 0 })],
+  ['lint', 'sh', ['-c', 'cargo clippy --quiet --manifest-path wasm-core/Cargo.toml --all-targets -- -D warnings && cargo clippy --quiet --manifest-path wasm-core/Cargo.toml --lib --features wasm -- -D warnings && node_modules/.bin/tsc --noEmit -p tsconfig.json'], () => ({ passed: 0, failed: 0 })],
   ['rust', 'cargo', ['test', '--manifest-path', join(root, 'wasm-core', 'Cargo.toml')], cargoCount],
   ['vitest', join(root, 'node_modules', '.bin', 'vitest'), ['run'], vitestCount],
   ['browser', join(root, 'node_modules', '.bin', 'playwright'), ['test'], playwrightCount],

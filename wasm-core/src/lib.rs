@@ -1,8 +1,8 @@
 //! # somigliana-core
 //!
 //! Cage coordinates and cage deformation in 2D and 3D, in f64. The wasm-bindgen boundary
-//! ([`wasm`]) is compiled only with the `wasm` feature; without it this is a plain Rust
-//! library.
+//! (the module `wasm`) is compiled only with the `wasm` feature; without it this is a plain
+//! Rust library.
 //!
 //! | method | dimension | module | reference |
 //! |---|---|---|---|
@@ -36,6 +36,7 @@ pub mod layout;
 pub mod method;
 pub mod precompute;
 pub mod store;
+#[cfg(feature = "wasm")]
 pub mod wasm;
 
 pub use cage::AnyCage;

@@ -1,11 +1,10 @@
 import { RawCoordinates, RawFrame, RawPrecompute } from '../pkg/somigliana_core.js';
 import { Cage } from './cage.js';
+import { BULGING_CODE, METHOD_CODE, type Bulging, type Method } from './codes.generated.js';
 import { SomiglianaError, guard } from './errors.js';
 
-/** The deformer: Somigliana (Chen et al. 2023), Green (Lipman et al. 2008) or mean value coordinates. */
-export type Method = 'somigliana' | 'green' | 'mvc';
-/** Bulging mode of the Somigliana deformation (docs/math.md#bulging). */
-export type Bulging = 'none' | 'solid-angle' | 'swept-volume';
+// The method and bulging names are generated with their codes from the Rust definitions.
+export type { Bulging, Method } from './codes.generated.js';
 
 /** Somigliana parameters; Green and MVC ignore them. */
 export interface DeformParams {
@@ -27,9 +26,6 @@ export const DEFAULT_PARAMS: Readonly<Required<DeformParams>> = Object.freeze({
   sigma: 0,
 });
 
-const METHOD_CODE: Record<Method, number> = { somigliana: 0, green: 1, mvc: 2 };
-const BULGING_CODE: Record<Bulging, number> = { none: 0, 'solid-angle': 1, 'swept-volume': 2 };
-
 /** Options of a precompute. */
 export interface PrecomputeOptions {
   /** @default 'somigliana' */
@@ -49,13 +45,14 @@ export interface PrecomputeOptions {
 }
 
 function methodCode(m: Method | undefined, component: string): number {
-  const code = METHOD_CODE[m ?? 'somigliana'];
+  const name = m ?? 'somigliana';
+  const code = Object.hasOwn(METHOD_CODE, name) ? METHOD_CODE[name] : undefined;
   if (code === undefined) throw new SomiglianaError('bad-argument', `${component}: unknown method '${m}'; expected somigliana, green or mvc`);
   return code;
 }
 
 function bulgingCode(b: Bulging, component: string): number {
-  const code = BULGING_CODE[b];
+  const code = Object.hasOwn(BULGING_CODE, b) ? BULGING_CODE[b] : undefined;
   if (code === undefined) {
     throw new SomiglianaError('bad-argument', `${component}: unknown bulging mode '${b}'; expected none, solid-angle or swept-volume`);
   }

@@ -1,5 +1,7 @@
 /** Typed errors of the library. Every message names the element or parameter at fault. */
 
+import { CAGE_CODES } from './codes.generated.js';
+
 /** Any failure reported by the engine; `code` is stable and machine-readable. */
 export class SomiglianaError extends Error {
   /** e.g. `points-outside`, `invalid-parameter`, `memory-limit`, `cancelled`, `bad-argument`. */
@@ -19,23 +21,7 @@ export class CageError extends SomiglianaError {
   }
 }
 
-const CAGE_CODES = new Set([
-  'bad-length',
-  'too-few-vertices',
-  'too-few-faces',
-  'non-finite',
-  'zero-length-edge',
-  'self-intersection',
-  'index-out-of-range',
-  'degenerate-face',
-  'open-edges',
-  'non-manifold-edge',
-  'inconsistent-orientation',
-  'duplicate-vertex',
-  'unused-vertex',
-  'zero-volume',
-  'vertex-count-mismatch',
-]);
+const CAGE_CODE_SET: ReadonlySet<string> = new Set(CAGE_CODES);
 
 /** Turns an error thrown by the wasm core (`"[code] message"`) into a typed error, prefixed by `component`. */
 export function translate(e: unknown, component: string): Error {
@@ -43,7 +29,7 @@ export function translate(e: unknown, component: string): Error {
   const m = /^\[([a-z-]+)\] ([\s\S]*)$/.exec(msg);
   if (!m) return e instanceof Error ? e : new Error(`${component}: ${msg}`);
   const [, code, text] = m;
-  return CAGE_CODES.has(code) ? new CageError(code, `${component}: ${text}`) : new SomiglianaError(code, `${component}: ${text}`);
+  return CAGE_CODE_SET.has(code) ? new CageError(code, `${component}: ${text}`) : new SomiglianaError(code, `${component}: ${text}`);
 }
 
 /** Runs `f`, translating wasm errors. */

@@ -1,47 +1,43 @@
 //! Deformation parameters (spec §4) with their ranges and defaults.
 
+use crate::codes::one_of;
 use crate::error::Error;
 
-/// How the normal stretch of each face responds to the deformation (spec §4, step 4).
+/// How the normal stretch of each face responds to the deformation
+/// (docs/math.md#bulging). The discriminant is the code that crosses the wasm boundary; the
+/// TypeScript table (web/src/codes.generated.ts) is generated from [`Bulging::ALL`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Bulging {
     /// `η = λ`.
-    None,
+    None = 0,
     /// From the change of the solid angle (3D) or turning angle (2D) of the vertex normals.
-    SolidAngle,
+    SolidAngle = 1,
     /// From the signed volume (2D: area) swept between the registered rest cage and the deformed cage.
-    SweptVolume,
+    SweptVolume = 2,
 }
 
 impl Bulging {
-    /// Parses `none`, `solid-angle`, `swept-volume`.
-    pub fn parse(s: &str) -> Result<Bulging, Error> {
-        match s {
-            "none" => Ok(Bulging::None),
-            "solid-angle" => Ok(Bulging::SolidAngle),
-            "swept-volume" => Ok(Bulging::SweptVolume),
-            _ => Err(Error::BadArgument {
-                message: format!("unknown bulging mode '{s}'; expected none, solid-angle or swept-volume"),
-            }),
-        }
+    /// Every mode, in code order.
+    pub const ALL: [Bulging; 3] = [Bulging::None, Bulging::SolidAngle, Bulging::SweptVolume];
+
+    /// The integer code of the wasm boundary.
+    pub fn code(self) -> u32 {
+        self as u32
     }
 
-    /// The name accepted by [`Bulging::parse`].
+    /// From the integer code of the wasm boundary.
+    pub fn from_code(c: u32) -> Result<Bulging, Error> {
+        Bulging::ALL.into_iter().find(|b| b.code() == c).ok_or_else(|| Error::BadArgument {
+            message: format!("unknown bulging code {c}; expected {}", one_of(Bulging::ALL.map(|b| b.code().to_string()))),
+        })
+    }
+
+    /// The name, as the TypeScript `Bulging` spells it.
     pub fn name(self) -> &'static str {
         match self {
             Bulging::None => "none",
             Bulging::SolidAngle => "solid-angle",
             Bulging::SweptVolume => "swept-volume",
-        }
-    }
-
-    /// From the integer code used at the wasm boundary (0, 1, 2).
-    pub fn from_code(c: u32) -> Result<Bulging, Error> {
-        match c {
-            0 => Ok(Bulging::None),
-            1 => Ok(Bulging::SolidAngle),
-            2 => Ok(Bulging::SweptVolume),
-            _ => Err(Error::BadArgument { message: format!("unknown bulging code {c}; expected 0, 1 or 2") }),
         }
     }
 }

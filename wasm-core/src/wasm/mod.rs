@@ -34,6 +34,13 @@ pub fn core_version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
+/// Every code that crosses this boundary, as JSON (see `crate::codes`): scripts/build.mjs
+/// writes web/src/codes.generated.ts from it.
+#[wasm_bindgen(js_name = boundaryCodes)]
+pub fn boundary_codes() -> String {
+    crate::codes::json()
+}
+
 /// A validated cage (2D polygon or 3D triangle mesh).
 #[wasm_bindgen]
 pub struct RawCage {
