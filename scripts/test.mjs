@@ -34,7 +34,8 @@ function run(name, cmd, args, count) {
       text += d;
       process.stderr.write(d);
     });
-    child.on('close', (code) => resolve({ name, code, ...count(strip(text)) }));
+    const t0 = Date.now();
+    child.on('close', (code) => resolve({ name, code, seconds: (Date.now() - t0) / 1000, ...count(strip(text)) }));
   });
 }
 
@@ -86,7 +87,7 @@ for (const r of results) {
   const bad = r.code !== 0 && r.failed === 0 ? 1 : r.failed;
   passed += r.passed;
   failed += bad;
-  process.stdout.write(`${r.name.padEnd(8)} exit ${r.code}  ${r.passed} passed, ${bad} failed\n`);
+  process.stdout.write(`${r.name.padEnd(8)} exit ${r.code}  ${r.passed} passed, ${bad} failed  (${r.seconds.toFixed(0)} s)\n`);
 }
 process.stdout.write(`total: ${passed} passed, ${failed} failed\n`);
 process.exit(failed === 0 && results.every((r) => r.code === 0) ? 0 : 1);
