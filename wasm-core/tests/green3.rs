@@ -2,7 +2,7 @@
 //! non-convex cages (random points, near-boundary points, points in face planes), agreement
 //! with brute-force adaptive quadrature on single triangles, and the face stretch.
 //!
-//! Random cases are named by their seed in the assert messages (splitmix64, below).
+//! Random points and similarities: prop_coords.rs.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -34,58 +34,8 @@ fn errors(cage: &Cage3, x: DVec3) -> (f64, f64) {
 }
 
 
-fn check_cage(name: &str, cage: &Cage3, seed: u64, inside: &dyn Fn(DVec3) -> bool) {
-    let mut rng = SplitMix64(seed);
-    let (lo, hi) = cage.verts.iter().fold((DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)), |(l, h), p| (l.min(*p), h.max(*p)));
-    let mut worst = [(0.0f64, 0.0f64); 4];
-    let mut count = 0;
-    while count < 60 {
-        let x = rng.vec_in(lo, hi);
-        if !cage.contains(x) {
-            continue;
-        }
-        assert!(inside(x), "{name}: contains() disagrees at {x:?} (seed {seed})");
-        count += 1;
-        let (e1, e2) = errors(cage, x);
-        worst[0] = (worst[0].0.max(e1), worst[0].1.max(e2));
-    }
-    for (slot, delta) in [(1, 1e-2), (2, 1e-4), (3, 1e-6)] {
-        for _ in 0..40 {
-            let x = near_face_point(cage, &mut rng, delta);
-            let (e1, e2) = errors(cage, x);
-            worst[slot] = (worst[slot].0.max(e1), worst[slot].1.max(e2));
-        }
-    }
-    println!("{name}: (pou, reproduction) random {:.1e} {:.1e}; 1e-2 {:.1e} {:.1e}; 1e-4 {:.1e} {:.1e}; 1e-6 {:.1e} {:.1e}",
-        worst[0].0, worst[0].1, worst[1].0, worst[1].1, worst[2].0, worst[2].1, worst[3].0, worst[3].1);
-    for (i, label) in ["random", "1e-2", "1e-4", "1e-6"].iter().enumerate() {
-        // docs/math.md#precision asks for 1e-9 down to 1e-4 of the face size; the closed form
-        // reaches ~1e-14.
-        let tol = 1e-12;
-        assert!(worst[i].0 <= tol, "{name}: partition of unity {:.2e} at {label} (seed {seed})", worst[i].0);
-        assert!(worst[i].1 <= tol, "{name}: reproduction {:.2e} at {label} (seed {seed})", worst[i].1);
-    }
-}
-
-// ---------------------------------------------------------------- reproduction
-
-#[test]
-fn cube_partition_of_unity_and_reproduction() {
-    let c = cube(DVec3::new(-0.3, 0.1, 0.2), DVec3::new(0.7, 1.3, 0.9));
-    check_cage("cube", &c, 0x5EED_0001, &|x| x.cmpgt(DVec3::new(-0.3, 0.1, 0.2)).all() && x.cmplt(DVec3::new(0.7, 1.3, 0.9)).all());
-}
-
-#[test]
-fn icosphere_partition_of_unity_and_reproduction() {
-    let c = icosphere(2);
-    check_cage("icosphere", &c, 0x5EED_0002, &|x| x.length() < 1.0);
-}
-
-#[test]
-fn l_block_partition_of_unity_and_reproduction() {
-    let c = l_block(1);
-    check_cage("l-block", &c, 0x5EED_0003, &l_block_inside);
-}
+// Partition of unity and reproduction at random points and near faces of the box, the
+// icosphere, the L-block and random cages: prop_coords.rs.
 
 /// Above vertices and edges (along the averaged normals), and inside points lying exactly
 /// in the planes of the reflex faces of the L-block (outside those faces).
@@ -135,21 +85,7 @@ fn special_points() {
     assert!(worst.0 <= 1e-11 && worst.1 <= 1e-11, "special points: {worst:?}");
 }
 
-/// Outside a closed cage the solid angles cancel: Σφ = 0 (Green coordinates reproduce only
-/// inside; this checks the sign conventions of the solid angle).
-#[test]
-fn outside_sum_is_zero() {
-    let c = icosphere(1);
-    let mut rng = SplitMix64(0x5EED_0004);
-    for _ in 0..20 {
-        let x = rng.unit() * rng.range(1.05, 4.0);
-        let (mut phi, mut psi) = (vec![0.0; c.len()], vec![0.0; c.face_count()]);
-        green3_point(&c.verts, &c.faces, x, &mut phi, &mut psi);
-        let s: f64 = phi.iter().sum();
-        assert!(s.abs() < 1e-12, "Σφ = {s} outside at {x:?} (seed 0x5EED_0004)");
-        assert!(psi.iter().all(|p| *p > 0.0));
-    }
-}
+// Σφ = 0 outside the cage: prop_coords.rs.
 
 /// A similarity of the cage, applied with the stretch s_k, maps x to s R x + t.
 #[test]
@@ -278,27 +214,9 @@ fn single_triangles_match_quadrature() {
 
 // ---------------------------------------------------------------- stretch
 
-fn random_rotation(rng: &mut SplitMix64) -> glam::DQuat {
-    glam::DQuat::from_axis_angle(rng.unit(), rng.range(-PI, PI))
-}
-
+/// Shear and anisotropic stretch (rotations, reflections and similarities: prop_coords.rs).
 #[test]
-fn stretch_rotation_similarity_shear() {
-    let mut rng = SplitMix64(0x5EED_0005);
-    for case in 0..50 {
-        let rest = [rng.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0)), rng.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0)), rng.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0))];
-        let q = random_rotation(&mut rng);
-        let t = rng.vec_in(DVec3::splat(-5.0), DVec3::splat(5.0));
-        let s = rng.range(0.1, 4.0);
-        let rot = rest.map(|p| q * p + t);
-        let sim = rest.map(|p| s * (q * p) + t);
-        let e1 = (green3_stretch(rest, rot) - 1.0).abs();
-        let e2 = (green3_stretch(rest, sim) - s).abs() / s;
-        assert!(e1 < 1e-12 && e2 < 1e-12, "case {case} (seed 0x5EED_0005): rotation {e1:.2e}, similarity {e2:.2e}");
-        // A reflection is also an isometry of the triangle.
-        let mirrored = rest.map(|p| DVec3::new(-p.x, p.y, p.z));
-        assert!((green3_stretch(rest, mirrored) - 1.0).abs() < 1e-12);
-    }
+fn stretch_shear() {
     // In-plane shear (1 k; 0 1) and anisotropic stretch diag(σ1, σ2) of a triangle in a
     // rotated plane: ‖F‖² = 2 + k², resp. σ1² + σ2².
     let q = glam::DQuat::from_axis_angle(DVec3::new(0.3, 1.0, -0.4).normalize(), 1.1);

@@ -172,7 +172,7 @@ fn truthful2(pos: &[f64], e: &CageError) -> Result<(), TestCaseError> {
     let msg = e.to_string();
     prop_assert!(!msg.is_empty());
     match e {
-        CageError::BadLength { len, multiple, .. } => prop_assert!(*len == pos.len() && pos.len() % multiple != 0),
+        CageError::BadLength { len, multiple, .. } => prop_assert!(*len == pos.len() && !pos.len().is_multiple_of(*multiple)),
         CageError::TooFewVertices { count, min } => prop_assert!(*count == n && n < *min),
         CageError::NonFinite { vertex } => {
             prop_assert!(*vertex < n && !(pos[2 * vertex].is_finite() && pos[2 * vertex + 1].is_finite()), "{msg}");
@@ -193,7 +193,7 @@ fn truthful3(pos: &[f64], faces: &[u32], e: &CageError) -> Result<(), TestCaseEr
     let msg = e.to_string();
     prop_assert!(!msg.is_empty());
     match e {
-        CageError::BadLength { len, multiple, .. } => prop_assert!((*len == pos.len() || *len == faces.len()) && len % multiple != 0),
+        CageError::BadLength { len, multiple, .. } => prop_assert!((*len == pos.len() || *len == faces.len()) && !len.is_multiple_of(*multiple)),
         CageError::TooFewVertices { count, .. } => prop_assert!(*count == nv && nv < 4),
         CageError::TooFewFaces { count } => prop_assert!(*count == nf && nf < 4),
         CageError::NonFinite { vertex } => prop_assert!(*vertex < nv && pos[3 * vertex..3 * vertex + 3].iter().any(|x| !x.is_finite()), "{msg}"),

@@ -8,6 +8,8 @@
 //! Failures are not persisted to disk: the seed in the message reproduces them.
 #![allow(dead_code)]
 
+pub mod geometry;
+
 use proptest::strategy::Strategy;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestError, TestRunner};
 use std::fmt::Debug;

@@ -1,0 +1,218 @@
+//! Strategies for random cages and for test points inside them.
+#![allow(dead_code)]
+
+use glam::{DMat2, DMat3, DQuat, DVec2, DVec3};
+use proptest::prelude::*;
+use somigliana_core::cage2::Cage2;
+use somigliana_core::cage3::Cage3;
+use std::f64::consts::PI;
+
+pub fn flat2(v: &[DVec2]) -> Vec<f64> {
+    v.iter().flat_map(|p| [p.x, p.y]).collect()
+}
+
+pub fn flat3(v: &[DVec3]) -> Vec<f64> {
+    v.iter().flat_map(|p| p.to_array()).collect()
+}
+
+pub fn idx(f: &[[usize; 3]]) -> Vec<u32> {
+    f.iter().flat_map(|t| t.map(|i| i as u32)).collect()
+}
+
+/// A random rotation (unit quaternion from a random axis and angle).
+pub fn rotation() -> impl Strategy<Value = DQuat> {
+    ((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0).prop_filter("axis", |(x, y, z)| x * x + y * y + z * z > 0.01), -PI..PI)
+        .prop_map(|((x, y, z), a)| DQuat::from_axis_angle(DVec3::new(x, y, z).normalize(), a))
+}
+
+/// A 2D similarity `x ↦ s R(angle) x + t`.
+#[derive(Debug, Clone, Copy)]
+pub struct Sim2 {
+    pub s: f64,
+    pub angle: f64,
+    pub t: DVec2,
+}
+
+impl Sim2 {
+    pub fn apply(&self, x: DVec2) -> DVec2 {
+        DMat2::from_angle(self.angle) * x * self.s + self.t
+    }
+}
+
+pub fn sim2(scale: std::ops::Range<f64>, shift: f64) -> impl Strategy<Value = Sim2> {
+    (scale, -PI..PI, -shift..shift, -shift..shift).prop_map(|(s, angle, x, y)| Sim2 { s, angle, t: DVec2::new(x, y) })
+}
+
+/// A 3D similarity `x ↦ s q x + t`.
+#[derive(Debug, Clone, Copy)]
+pub struct Sim3 {
+    pub s: f64,
+    pub q: DQuat,
+    pub t: DVec3,
+}
+
+impl Sim3 {
+    pub fn apply(&self, x: DVec3) -> DVec3 {
+        self.q * x * self.s + self.t
+    }
+}
+
+pub fn sim3(scale: std::ops::Range<f64>, shift: f64) -> impl Strategy<Value = Sim3> {
+    (scale, rotation(), -shift..shift, -shift..shift, -shift..shift).prop_map(|(s, q, x, y, z)| Sim3 { s, q, t: DVec3::new(x, y, z) })
+}
+
+/// A random convex polygon, counter-clockwise: points on an ellipse at sorted angles with
+/// gaps of at least a tenth of the even spacing.
+pub fn convex_polygon(max_n: usize) -> impl Strategy<Value = Vec<DVec2>> {
+    (3usize..max_n)
+        .prop_flat_map(|n| (prop::collection::vec(0.1f64..1.0, n), 0.2f64..1.0))
+        .prop_map(|(gaps, aspect)| {
+            let total: f64 = gaps.iter().sum();
+            let mut angle = 0.0f64;
+            gaps.iter()
+                .map(|g| {
+                    let p = DVec2::new(angle.cos(), aspect * angle.sin());
+                    angle += 2.0 * PI * g / total;
+                    p
+                })
+                .collect()
+        })
+}
+
+/// A random star-shaped polygon around the origin (radii in [0.3, 1.5]), counter-clockwise.
+pub fn star_polygon(max_n: usize) -> impl Strategy<Value = Vec<DVec2>> {
+    (3usize..max_n).prop_flat_map(|n| prop::collection::vec((0.3f64..1.5, -0.4f64..0.4), n)).prop_map(|rj| {
+        let n = rj.len() as f64;
+        rj.iter()
+            .enumerate()
+            .map(|(k, (r, j))| {
+                let a = 2.0 * PI * (k as f64 + j) / n;
+                DVec2::new(r * a.cos(), r * a.sin())
+            })
+            .collect()
+    })
+}
+
+/// A test point of a 2D cage, before it is placed: a random point of the bounding box, or a
+/// point at `delta × edge length` inside from a random spot of a random edge.
+#[derive(Debug, Clone)]
+pub enum Probe2 {
+    Random(f64, f64),
+    NearEdge { edge: prop::sample::Index, t: f64, delta: f64 },
+}
+
+pub fn probe2(deltas: &'static [f64]) -> impl Strategy<Value = Probe2> {
+    prop_oneof![
+        (0.0f64..1.0, 0.0f64..1.0).prop_map(|(u, v)| Probe2::Random(u, v)),
+        (any::<prop::sample::Index>(), prop_oneof![0.0f64..1.0, Just(0.5), 0.0f64..0.02], prop::sample::select(deltas))
+            .prop_map(|(edge, t, delta)| Probe2::NearEdge { edge, t, delta }),
+    ]
+}
+
+/// Places the probes that fall strictly inside the cage: (point, δ or NaN for random points).
+pub fn place2(cage: &Cage2, probes: &[Probe2]) -> Vec<(DVec2, f64)> {
+    let (mut lo, mut hi) = (cage.verts[0], cage.verts[0]);
+    for p in &cage.verts {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    probes
+        .iter()
+        .map(|pr| match pr {
+            Probe2::Random(u, v) => (lo + (hi - lo) * DVec2::new(*u, *v), f64::NAN),
+            Probe2::NearEdge { edge, t, delta } => {
+                let (a, b) = cage.edge(edge.index(cage.len()));
+                let (va, vb) = (cage.verts[a], cage.verts[b]);
+                let e = vb - va;
+                let len = e.length();
+                let inward = -DVec2::new(e.y, -e.x) / len;
+                (va + e * *t + inward * (delta * len), *delta)
+            }
+        })
+        .filter(|(p, _)| cage.contains(*p))
+        .collect()
+}
+
+/// A valid closed mesh: convex (octahedron, box, icosphere under a random affine map with
+/// positive determinant) or star-shaped (an icosphere with random radii), with its name.
+pub fn random_mesh() -> impl Strategy<Value = (String, Vec<DVec3>, Vec<[usize; 3]>, bool)> {
+    let affine = (rotation(), rotation(), (0.3f64..3.0, 0.3f64..3.0, 0.3f64..3.0), (-5.0f64..5.0, -5.0f64..5.0, -5.0f64..5.0))
+        .prop_map(|(q1, q2, (a, b, c), (x, y, z))| (DMat3::from_quat(q1) * DMat3::from_diagonal(DVec3::new(a, b, c)) * DMat3::from_quat(q2), DVec3::new(x, y, z)));
+    (0usize..4, affine, prop::collection::vec(0.75f64..1.25, 42)).prop_map(|(which, (m, t), radii)| {
+        let (name, v, f, convex) = match which {
+            0 => {
+                let (v, f) = octahedron();
+                ("octahedron", v, f, true)
+            }
+            1 => {
+                let c = crate::common::shapes3::cube(DVec3::ZERO, DVec3::ONE);
+                ("box", c.verts, c.faces, true)
+            }
+            2 => {
+                let c = crate::common::shapes3::icosphere(1);
+                ("icosphere", c.verts, c.faces, true)
+            }
+            _ => {
+                let c = crate::common::shapes3::icosphere(1);
+                let v = c.verts.iter().zip(&radii).map(|(p, r)| *p * *r).collect();
+                ("star-shaped icosphere", v, c.faces, false)
+            }
+        };
+        (name.to_string(), v.iter().map(|p| m * *p + t).collect(), f, convex)
+    })
+}
+
+pub fn octahedron() -> (Vec<DVec3>, Vec<[usize; 3]>) {
+    let v = vec![DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z];
+    let mut f = Vec::new();
+    for (a, b) in [(0, 2), (2, 1), (1, 3), (3, 0)] {
+        f.push([a, b, 4]);
+        f.push([b, a, 5]);
+    }
+    (v, f)
+}
+
+/// A test point of a 3D cage, before it is placed: a random point of the bounding box, or a
+/// point at `delta × face size` inside from a random point of a random face.
+#[derive(Debug, Clone)]
+pub enum Probe3 {
+    Random(f64, f64, f64),
+    NearFace { face: prop::sample::Index, s: f64, t: f64, delta: f64 },
+}
+
+pub fn probe3(deltas: &'static [f64]) -> impl Strategy<Value = Probe3> {
+    prop_oneof![
+        (0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0).prop_map(|(u, v, w)| Probe3::Random(u, v, w)),
+        (any::<prop::sample::Index>(), 0.0f64..1.0, 0.0f64..1.0, prop::sample::select(deltas)).prop_map(|(face, s, t, delta)| Probe3::NearFace { face, s, t, delta }),
+    ]
+}
+
+/// Longest edge of face k.
+pub fn face_size(cage: &Cage3, k: usize) -> f64 {
+    let [a, b, c] = cage.faces[k].map(|i| cage.verts[i]);
+    (b - a).length().max((c - b).length()).max((a - c).length())
+}
+
+/// Places the probes that fall strictly inside the cage: (point, δ or NaN for random points).
+pub fn place3(cage: &Cage3, probes: &[Probe3]) -> Vec<(DVec3, f64)> {
+    let (mut lo, mut hi) = (cage.verts[0], cage.verts[0]);
+    for p in &cage.verts {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let normals = cage.normals_of(&cage.verts);
+    probes
+        .iter()
+        .map(|pr| match pr {
+            Probe3::Random(u, v, w) => (lo + (hi - lo) * DVec3::new(*u, *v, *w), f64::NAN),
+            Probe3::NearFace { face, s, t, delta } => {
+                let k = face.index(cage.face_count());
+                let [a, b, c] = cage.faces[k].map(|i| cage.verts[i]);
+                let s = s.sqrt();
+                let y = a * (1.0 - s) + b * (s * (1.0 - t)) + c * (s * t);
+                (y - normals[k] * (delta * face_size(cage, k)), *delta)
+            }
+        })
+        .filter(|(p, _)| cage.contains(*p))
+        .collect()
+}
