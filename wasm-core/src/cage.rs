@@ -37,6 +37,14 @@ impl AnyCage {
             AnyCage::D3(c) => c.faces.len(),
         }
     }
+    /// `true` when the input had the opposite orientation and the cage is used reversed
+    /// ([`Cage2::reoriented`], [`Cage3::reoriented`]).
+    pub fn reoriented(&self) -> bool {
+        match self {
+            AnyCage::D2(c) => c.reoriented,
+            AnyCage::D3(c) => c.reoriented,
+        }
+    }
     /// Is the flat point `p` (length 2 or 3) strictly inside?
     pub fn contains(&self, p: &[f64]) -> bool {
         match self {

@@ -1,8 +1,8 @@
 //! Validated 2D cages: one simple polygon.
 //!
-//! Conventions (spec §1): edges are `(v_k, v_{k+1 mod n})` in the input order; the cage is
+//! Conventions (docs/math.md#conventions): edges are `(v_k, v_{k+1 mod n})` in the input order; the cage is
 //! used counter-clockwise. A clockwise input is not rewritten: the vertex indices stay those
-//! of the input, and each edge is traversed backwards (`reversed == true`), which is the
+//! of the input, and each edge is traversed backwards (`reoriented == true`), which is the
 //! same as reading the loop backwards. The outward unit normal of an edge `a -> b` is
 //! `(e.y, -e.x) / |e|` with `e = b - a`.
 
@@ -15,7 +15,7 @@ pub struct Cage2 {
     /// Vertex positions in input order.
     pub verts: Vec<DVec2>,
     /// `true` when the input was clockwise and every edge is traversed backwards.
-    pub reversed: bool,
+    pub reoriented: bool,
     /// Length of the bounding box diagonal.
     pub diameter: f64,
 }
@@ -76,12 +76,12 @@ impl Cage2 {
     ///
     /// Errors name the offending elements: fewer than 3 vertices, non-finite coordinates,
     /// zero-length edges, self-intersections. A clockwise polygon is accepted and marked
-    /// `reversed` (a warning for the caller to report).
+    /// `reoriented` (a warning for the caller to report).
     ///
     /// ```
     /// use somigliana_core::cage2::Cage2;
     /// let cw = Cage2::new(&[0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0]).unwrap();
-    /// assert!(cw.reversed);
+    /// assert!(cw.reoriented);
     /// assert_eq!(cw.edge(0), (1, 0)); // traversed backwards
     /// let err = Cage2::new(&[0.0, 0.0, 1.0, 0.0]).unwrap_err();
     /// assert_eq!(err.code(), "too-few-vertices");
@@ -128,8 +128,8 @@ impl Cage2 {
                 }
             }
         }
-        let reversed = twice_signed_area(&verts) < 0.0;
-        Ok(Cage2 { verts, reversed, diameter })
+        let reoriented = twice_signed_area(&verts) < 0.0;
+        Ok(Cage2 { verts, reoriented, diameter })
     }
 
     /// Number of vertices (= number of edges).
@@ -146,7 +146,7 @@ impl Cage2 {
     #[inline]
     pub fn edge(&self, k: usize) -> (usize, usize) {
         let n = self.verts.len();
-        if self.reversed {
+        if self.reoriented {
             ((k + 1) % n, k)
         } else {
             (k, (k + 1) % n)
@@ -158,7 +158,7 @@ impl Cage2 {
     pub fn vertex_edges(&self, i: usize) -> (usize, usize) {
         let n = self.verts.len();
         let prev = (i + n - 1) % n;
-        if self.reversed {
+        if self.reoriented {
             (i, prev)
         } else {
             (prev, i)
@@ -184,7 +184,7 @@ impl Cage2 {
     /// Signed area of the cage `v` with this cage's orientation (positive for the rest cage).
     pub fn area_of(&self, v: &[DVec2]) -> f64 {
         let a = 0.5 * twice_signed_area(v);
-        if self.reversed {
+        if self.reoriented {
             -a
         } else {
             a

@@ -1,6 +1,6 @@
 //! Validated 3D cages: closed, edge-manifold, consistently oriented triangle meshes.
 //!
-//! Conventions (spec §1):
+//! Conventions (docs/math.md#conventions):
 //!
 //! - Input layout: positions are flat `[x0, y0, z0, x1, y1, z1, …]` (3 numbers per vertex),
 //!   faces are flat vertex-index triples `[a0, b0, c0, a1, b1, c1, …]`, both 0-based.
@@ -8,7 +8,7 @@
 //!   `(a, b, c)` is `normalize((b − a) × (c − a))`, and the enclosed signed volume
 //!   `⅙ Σ a · (b × c)` is positive. A consistently oriented input whose volume is negative
 //!   (an inside-out cage) is accepted and every face `(a, b, c)` is stored as `(a, c, b)`;
-//!   [`Cage3::flipped`] tells the caller so. Vertex indices are never renumbered.
+//!   [`Cage3::reoriented`] tells the caller so. Vertex indices are never renumbered.
 //! - Several closed components are accepted if each is consistently oriented; the sign of
 //!   the total volume decides whether all faces are flipped (a hollow shell therefore needs
 //!   its inner component inside-out, as usual). Nesting and intersections are not checked.
@@ -33,7 +33,7 @@ pub struct Cage3 {
     /// Faces as vertex-index triples, oriented so that `(b − a) × (c − a)` points outward.
     pub faces: Vec<[usize; 3]>,
     /// `true` when the input was inside-out and every face `(a, b, c)` became `(a, c, b)`.
-    pub flipped: bool,
+    pub reoriented: bool,
     /// Length of the bounding-box diagonal.
     pub diameter: f64,
 }
@@ -154,18 +154,18 @@ impl Cage3 {
     /// the count); inconsistent orientation (faces are visited breadth-first over each
     /// connected component and the first neighbouring pair that traverses its shared edge in
     /// the same direction is reported); zero enclosed volume (`|V| ≤ 1e-12 · diameter³`).
-    /// A consistently oriented but inside-out cage is flipped and marked `flipped`.
+    /// A consistently oriented but inside-out cage is flipped and marked `reoriented`.
     ///
     /// ```
     /// use somigliana_core::cage3::Cage3;
     /// let pos = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
     /// // Outward-facing tetrahedron.
     /// let tet = Cage3::new(&pos, &[0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3]).unwrap();
-    /// assert!(!tet.flipped);
+    /// assert!(!tet.reoriented);
     /// assert!((tet.volume_of(&tet.verts) - 1.0 / 6.0).abs() < 1e-15);
     /// // The same tetrahedron inside-out is accepted and flipped.
     /// let inv = Cage3::new(&pos, &[0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2]).unwrap();
-    /// assert!(inv.flipped);
+    /// assert!(inv.reoriented);
     /// assert_eq!(inv.faces[0], [0, 2, 1]);
     /// assert!(inv.contains(glam::DVec3::splat(0.1)));
     /// // One face reversed: rejected, naming faces.
@@ -296,13 +296,13 @@ impl Cage3 {
         if count > 0 {
             return Err(CageError::FacesIntersect { pairs, count });
         }
-        let flipped = vol < 0.0;
-        if flipped {
+        let reoriented = vol < 0.0;
+        if reoriented {
             for f in &mut tris {
                 f.swap(1, 2);
             }
         }
-        Ok(Cage3 { verts, faces: tris, flipped, diameter })
+        Ok(Cage3 { verts, faces: tris, reoriented, diameter })
     }
 
     /// Number of vertices.

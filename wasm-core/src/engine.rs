@@ -3,7 +3,7 @@
 
 use crate::cage::AnyCage;
 use crate::deform::step7::PoseCoefficients;
-use crate::deform::{params::check_nu, somigliana2::pose2, somigliana3::pose3, Params};
+use crate::deform::{somigliana2::pose2, somigliana3::pose3, Params};
 use crate::error::Error;
 use crate::layout::Precision;
 use crate::method::Method;
@@ -75,9 +75,4 @@ pub fn check_output(coords: &Coordinates, len: usize) -> Result<(), Error> {
         });
     }
     Ok(())
-}
-
-/// Validates ν alone (for recombining coordinates at a given ν).
-pub fn validate_nu(nu: f64) -> Result<(), Error> {
-    check_nu(nu)
 }

@@ -10,15 +10,8 @@ use somigliana_core::error::CageError;
 // ---------------------------------------------------------------- helpers
 
 mod common;
+use common::flat3;
 use common::shapes3::*;
-
-fn flat(v: &[DVec3]) -> Vec<f64> {
-    v.iter().flat_map(|p| [p.x, p.y, p.z]).collect()
-}
-
-fn idx(f: &[[usize; 3]]) -> Vec<u32> {
-    f.iter().flat_map(|t| t.map(|i| i as u32)).collect()
-}
 
 /// The unit cube's vertices and faces (counter-clockwise seen from outside).
 fn cube_parts() -> (Vec<DVec3>, Vec<[usize; 3]>) {
@@ -27,7 +20,7 @@ fn cube_parts() -> (Vec<DVec3>, Vec<[usize; 3]>) {
 }
 
 fn err(v: &[DVec3], f: &[[usize; 3]]) -> CageError {
-    Cage3::new(&flat(v), &idx(f)).expect_err("cage must be rejected")
+    Cage3::new(&flat3(v), &indices(f)).expect_err("cage must be rejected")
 }
 
 // ---------------------------------------------------------------- errors
@@ -35,14 +28,14 @@ fn err(v: &[DVec3], f: &[[usize; 3]]) -> CageError {
 #[test]
 fn bad_lengths() {
     let (v, f) = cube_parts();
-    let mut pos = flat(&v);
+    let mut pos = flat3(&v);
     pos.push(0.5);
-    let e = Cage3::new(&pos, &idx(&f)).unwrap_err();
+    let e = Cage3::new(&pos, &indices(&f)).unwrap_err();
     assert_eq!(e, CageError::BadLength { what: "3D cage positions", len: 25, multiple: 3 });
     assert!(e.to_string().contains("length 25"), "{e}");
-    let mut faces = idx(&f);
+    let mut faces = indices(&f);
     faces.pop();
-    let e = Cage3::new(&flat(&v), &faces).unwrap_err();
+    let e = Cage3::new(&flat3(&v), &faces).unwrap_err();
     assert_eq!(e, CageError::BadLength { what: "3D cage faces", len: 35, multiple: 3 });
     assert!(e.to_string().contains("faces has length 35"), "{e}");
 }
@@ -98,7 +91,7 @@ fn degenerate_faces() {
     let (mut v, mut f) = cube_parts();
     v.push(0.5 * (v[0] + v[1]) + DVec3::new(0.0, 1e-9, 0.0));
     f[9] = [0, 8, 1];
-    assert!(!matches!(Cage3::new(&flat(&v), &idx(&f)).err(), Some(CageError::DegenerateFace { .. })));
+    assert!(!matches!(Cage3::new(&flat3(&v), &indices(&f)).err(), Some(CageError::DegenerateFace { .. })));
 }
 
 #[test]
@@ -129,7 +122,7 @@ fn duplicate_vertex() {
     // Close but not within 1e-12 × diameter: no duplicate reported.
     let (mut v, f) = cube_parts();
     v[3] = v[2] + DVec3::new(1e-9, 0.0, 0.0);
-    assert!(!matches!(Cage3::new(&flat(&v), &idx(&f)).err(), Some(CageError::DuplicateVertex { .. })));
+    assert!(!matches!(Cage3::new(&flat3(&v), &indices(&f)).err(), Some(CageError::DuplicateVertex { .. })));
 }
 
 #[test]
@@ -229,7 +222,7 @@ fn zero_volume() {
 #[test]
 fn read_pose_checks() {
     let c = cube(DVec3::ZERO, DVec3::ONE);
-    let pose: Vec<f64> = flat(&c.verts).iter().map(|x| 2.0 * x).collect();
+    let pose: Vec<f64> = flat3(&c.verts).iter().map(|x| 2.0 * x).collect();
     let v = c.read_pose(&pose).unwrap();
     assert_eq!(v[7], DVec3::splat(2.0));
     assert!((c.volume_of(&v) - 8.0).abs() < 1e-12);
@@ -281,25 +274,25 @@ fn assert_outward(c: &Cage3, name: &str) {
 #[test]
 fn inside_out_cube_and_icosphere_are_flipped() {
     let cube = cube(DVec3::new(-1.0, 0.0, 2.0), DVec3::new(1.0, 3.0, 2.5));
-    assert!(!cube.flipped);
+    assert!(!cube.reoriented);
     assert!((cube.volume_of(&cube.verts) - 3.0).abs() < 1e-12);
     assert_outward(&cube, "cube");
     let (v, f) = reversed(&cube);
-    let inv = Cage3::new(&flat(&v), &idx(&f)).unwrap();
-    assert!(inv.flipped);
+    let inv = Cage3::new(&flat3(&v), &indices(&f)).unwrap();
+    assert!(inv.reoriented);
     assert_eq!(inv.faces, cube.faces);
     assert_outward(&inv, "inside-out cube");
 
     let s = icosphere(2);
-    assert!(!s.flipped);
+    assert!(!s.reoriented);
     assert_outward(&s, "icosphere");
     for n in s.normals_of(&s.verts).iter().zip(&s.faces) {
         let cen = (s.verts[n.1[0]] + s.verts[n.1[1]] + s.verts[n.1[2]]) / 3.0;
         assert!(n.0.dot(cen) > 0.9);
     }
     let (v, f) = reversed(&s);
-    let inv = Cage3::new(&flat(&v), &idx(&f)).unwrap();
-    assert!(inv.flipped);
+    let inv = Cage3::new(&flat3(&v), &indices(&f)).unwrap();
+    assert!(inv.reoriented);
     assert_outward(&inv, "inside-out icosphere");
     assert!((inv.volume_of(&inv.verts) - s.volume_of(&s.verts)).abs() < 1e-12);
     // volume of an icosphere(2) is a bit below 4π/3
@@ -318,8 +311,8 @@ fn two_components() {
     v.extend(&b.verts);
     let mut f = a.faces.clone();
     f.extend(b.faces.iter().map(|t| t.map(|i| i + 8)));
-    let c = Cage3::new(&flat(&v), &idx(&f)).unwrap();
-    assert!(!c.flipped);
+    let c = Cage3::new(&flat3(&v), &indices(&f)).unwrap();
+    assert!(!c.reoriented);
     assert!((c.volume_of(&c.verts) - 2.0).abs() < 1e-12);
     assert!(c.contains(DVec3::splat(0.5)) && c.contains(DVec3::splat(3.5)) && !c.contains(DVec3::splat(2.0)));
     let inner = cube(DVec3::splat(0.25), DVec3::splat(0.75));
@@ -327,8 +320,8 @@ fn two_components() {
     v.extend(&inner.verts);
     let mut f = a.faces.clone();
     f.extend(inner.faces.iter().map(|&[p, q, r]| [p + 8, r + 8, q + 8]));
-    let shell = Cage3::new(&flat(&v), &idx(&f)).unwrap();
-    assert!(!shell.flipped);
+    let shell = Cage3::new(&flat3(&v), &indices(&f)).unwrap();
+    assert!(!shell.reoriented);
     assert!((shell.volume_of(&shell.verts) - (1.0 - 0.125)).abs() < 1e-12);
     assert!(shell.contains(DVec3::splat(0.1)) && !shell.contains(DVec3::splat(0.5)));
 }
@@ -367,7 +360,7 @@ fn winding_number_and_contains_special_points() {
     assert!(!l.contains(DVec3::new(f64::NAN, 0.5, 0.5)));
     // An inside-out input is flipped, so its winding number is +1 inside too.
     let (v, f) = reversed(&s);
-    let inv = Cage3::new(&flat(&v), &idx(&f)).unwrap();
+    let inv = Cage3::new(&flat3(&v), &indices(&f)).unwrap();
     assert!((inv.winding_number(DVec3::new(0.1, -0.2, 0.3)) - 1.0).abs() < 1e-12);
 }
 

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{flat3 as flat, Rng};
 use glam::{DQuat, DVec3};
 use somigliana_core::cage3::Cage3;
 use somigliana_core::coords::somigliana3::{face_kn, recombine, somigliana3_point};
@@ -48,13 +48,7 @@ fn bar_cage() -> Cage3 {
 }
 
 fn cube_cage() -> Cage3 {
-    let p = [0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0., 0., 0., 1., 1., 0., 1., 1., 1., 1., 0., 1., 1.];
-    let f = [0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7];
-    Cage3::new(&p, &f).unwrap()
-}
-
-fn flat(v: &[DVec3]) -> Vec<f64> {
-    v.iter().flat_map(|p| p.to_array()).collect()
+    common::shapes3::cube(DVec3::ZERO, DVec3::ONE)
 }
 
 fn random_inside(cage: &Cage3, rng: &mut Rng, n: usize) -> Vec<f64> {

@@ -225,7 +225,7 @@ fn cage2_never_panics_and_errors_are_typed_and_truthful() {
             Ok(c) => {
                 prop_assert_eq!(c.len(), pos.len() / 2);
                 prop_assert!(pos.iter().all(|x| x.is_finite()));
-                prop_assert_eq!(c.reversed, twice_signed_area(&c.verts) < 0.0);
+                prop_assert_eq!(c.reoriented, twice_signed_area(&c.verts) < 0.0);
                 prop_assert!(c.diameter.is_finite() || pos.iter().any(|x| x.abs() > 1e300));
             }
             Err(e) => {
@@ -245,7 +245,7 @@ fn cage2_accepts_convex_and_star_polygons_and_reports_reversal() {
             v.reverse();
         }
         let c = Cage2::new(&flat2(&v)).map_err(|e| TestCaseError::fail(format!("rejected: {e}")))?;
-        prop_assert_eq!(c.reversed, reverse);
+        prop_assert_eq!(c.reoriented, reverse);
         let n = c.len();
         for k in 0..n {
             let want = if reverse { ((k + 1) % n, k) } else { (k, (k + 1) % n) };
@@ -334,7 +334,7 @@ fn cage3_accepts_valid_meshes_and_reports_inside_out_ones() {
             }
         }
         let c = Cage3::new(&flat3(&v), &idx(&f)).map_err(|e| TestCaseError::fail(format!("{name} rejected: {e}")))?;
-        prop_assert_eq!(c.flipped, inside_out, "{}", name);
+        prop_assert_eq!(c.reoriented, inside_out, "{}", name);
         prop_assert!(c.volume_of(&c.verts) > 0.0);
         // Stored faces are the input's, with the orientation made outward.
         for (k, t) in f.iter().enumerate() {

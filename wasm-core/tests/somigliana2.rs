@@ -131,7 +131,7 @@ fn partition_of_unity_and_reproduction_near_the_cage_seed_23() {
                 p.reverse();
             }
             let cage = Cage2::new(&flat2(&p)).unwrap();
-            assert_eq!(cage.reversed, reversed);
+            assert_eq!(cage.reoriented, reversed);
             let n = cage.len();
             let n0 = cage.normals_of(&cage.verts);
             let pts = interior_points(&cage, &mut rng, 20, &[1e-1, 1e-3, 1e-5, 1e-6]);

@@ -1,6 +1,6 @@
 //! Tests of the closed-form 3D Somigliana coordinates (`coords::somigliana3`) against the
 //! adaptive quadrature oracle (`kernels::quad3`), the pointwise Kelvin kernels
-//! (`kernels::kelvin`) and the exact properties of spec §3 (partition of unity,
+//! (`kernels::kelvin`) and the exact properties of docs/math.md#coordinates (partition of unity,
 //! reproduction of the identity map, similarity covariance).
 //!
 //! Distances of test points are given as multiples δ of the *local face size*, the
@@ -19,47 +19,10 @@ use somigliana_core::kernels::quad3::{
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
-// ---------------------------------------------------------------------------------------
-// Small deterministic RNG (SplitMix64).
-
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    fn f(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.f()
-    }
-    fn index(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-    fn unit(&mut self) -> DVec3 {
-        loop {
-            let v = DVec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0));
-            let l = v.length();
-            if l > 0.1 && l <= 1.0 {
-                return v / l;
-            }
-        }
-    }
-    fn bary(&mut self) -> [f64; 3] {
-        let (mut u, mut v) = (self.f(), self.f());
-        if u + v > 1.0 {
-            u = 1.0 - u;
-            v = 1.0 - v;
-        }
-        [1.0 - u - v, u, v]
-    }
-}
+mod common;
+use common::shapes3;
+use common::Rng;
+use somigliana_core::cage3::Cage3;
 
 // ---------------------------------------------------------------------------------------
 // Cages.
@@ -194,69 +157,19 @@ fn voxel_cage(name: &'static str, voxels: &[[i32; 3]], scale: f64, offset: DVec3
     Cage { name, v, f }
 }
 
-fn cube() -> Cage {
-    let mut c = voxel_cage("cube", &[[0, 0, 0]], 1.0, DVec3::splat(-0.5));
-    c.name = "unit cube (12 triangles)";
-    c
+impl Cage {
+    /// The vertices and faces of a validated cage, used as they are.
+    fn from3(name: &'static str, c: Cage3) -> Cage {
+        Cage { name, v: c.verts, f: c.faces }
+    }
 }
 
-fn icosphere(levels: usize) -> Cage {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut v: Vec<DVec3> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .iter()
-    .map(|p| DVec3::from_array(*p).normalize())
-    .collect();
-    let mut f: Vec<[usize; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut cache: HashMap<(usize, usize), usize> = HashMap::new();
-        let mut nf = Vec::new();
-        for [a, b, c] in f {
-            let mut mid = |i: usize, j: usize| {
-                *cache.entry((i.min(j), i.max(j))).or_insert_with(|| {
-                    v.push(((v[i] + v[j]) * 0.5).normalize());
-                    v.len() - 1
-                })
-            };
-            let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
-            nf.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        f = nf;
-    }
-    Cage { name: "icosphere (80 triangles)", v, f }
+fn cube() -> Cage {
+    Cage::from3("unit cube (12 triangles)", shapes3::cube(DVec3::splat(-0.5), DVec3::splat(0.5)))
+}
+
+fn icosphere() -> Cage {
+    Cage::from3("icosphere (80 triangles)", shapes3::icosphere(1))
 }
 
 /// Non-convex: a 2×2×1 slab with a unit cube on one quarter of its top. The vertical
@@ -342,7 +255,7 @@ fn single(t: [DVec3; 3]) -> Cage {
 
 /// Points around a triangle: far, near its interior on both sides, above vertices and
 /// edges, in its plane outside it, on and near the lines carrying its edges.
-fn triangle_probe_points(t: [DVec3; 3], rng: &mut SplitMix) -> Vec<(String, DVec3)> {
+fn triangle_probe_points(t: [DVec3; 3], rng: &mut Rng) -> Vec<(String, DVec3)> {
     let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
     let size = (t[1] - t[0]).length().max((t[2] - t[1]).length()).max((t[0] - t[2]).length());
     let c = (t[0] + t[1] + t[2]) / 3.0;
@@ -385,7 +298,7 @@ fn triangle_probe_points(t: [DVec3; 3], rng: &mut SplitMix) -> Vec<(String, DVec
 
 #[test]
 fn a_single_triangles_match_quadrature_seed_0x51() {
-    let mut rng = SplitMix(0x51);
+    let mut rng = Rng(0x51);
     let tris = [
         [DVec3::new(0.1, -0.2, 0.3), DVec3::new(1.2, 0.1, 0.0), DVec3::new(0.3, 0.9, 0.4)],
         // obtuse and skinny
@@ -439,7 +352,7 @@ fn a_plane_limits() {
 
 /// Test points of a cage: (label, point, δ), δ the requested distance in local face sizes
 /// (None for bulk points).
-fn cage_points(c: &Cage, rng: &mut SplitMix, per_kind: usize) -> Vec<(String, DVec3)> {
+fn cage_points(c: &Cage, rng: &mut Rng, per_kind: usize) -> Vec<(String, DVec3)> {
     let mut pts = Vec::new();
     let lo = c.v.iter().fold(DVec3::splat(f64::MAX), |m, v| m.min(*v));
     let hi = c.v.iter().fold(DVec3::splat(f64::MIN), |m, v| m.max(*v));
@@ -487,7 +400,7 @@ fn cage_points(c: &Cage, rng: &mut SplitMix, per_kind: usize) -> Vec<(String, DV
 }
 
 fn check_cage(c: &Cage, seed: u64, per_kind: usize, tol: f64) {
-    let mut rng = SplitMix(seed);
+    let mut rng = Rng(seed);
     let diam = c.diameter();
     let mut worst: HashMap<String, (f64, f64, f64)> = HashMap::new();
     for (label, x) in cage_points(c, &mut rng, per_kind) {
@@ -523,7 +436,7 @@ fn b_cube_partition_of_unity_and_reproduction_seed_0xc0be() {
 
 #[test]
 fn b_icosphere_partition_of_unity_and_reproduction_seed_0x1c05() {
-    check_cage(&icosphere(1), 0x1C05, 30, 1e-9);
+    check_cage(&icosphere(), 0x1C05, 30, 1e-9);
 }
 
 #[test]
@@ -568,7 +481,7 @@ fn b_stepped_block_points_on_face_planes_and_edge_lines() {
 /// Whole-cage comparison with the oracle at a few points (all outputs at once).
 #[test]
 fn b_cage_outputs_match_quadrature_seed_0x9a() {
-    let mut rng = SplitMix(0x9A);
+    let mut rng = Rng(0x9A);
     for c in [cube(), stepped_block()] {
         for (label, x) in cage_points(&c, &mut rng, 1) {
             let (ev, ef) = rel_err(&closed(&c, x), &quad(&c, x, 1e-12));
@@ -595,8 +508,8 @@ fn b_outputs_are_overwritten() {
 
 #[test]
 fn c_similarity_covariance_seed_0x5eed() {
-    let mut rng = SplitMix(0x5EED);
-    let c = icosphere(1);
+    let mut rng = Rng(0x5EED);
+    let c = icosphere();
     for trial in 0..6 {
         let axis = rng.unit();
         let rot = DQuat::from_axis_angle(axis, rng.range(0.0, 2.0 * PI));
@@ -635,7 +548,7 @@ fn c_similarity_covariance_seed_0x5eed() {
 
 #[test]
 fn d_recombine_and_face_kn_match_kelvin_quadrature_seed_0xd() {
-    let mut rng = SplitMix(0xD);
+    let mut rng = Rng(0xD);
     let c = stepped_block();
     let opts = QuadOptions::for_tol(1e-12);
     let rule = TriangleRule::collapsed(opts.order);
@@ -690,7 +603,7 @@ fn d_recombine_and_face_kn_match_kelvin_quadrature_seed_0xd() {
     }
 }
 
-/// The spec's identity behind the face coordinates: Σ_k A_k n_k = 0 and, with the rest
+/// The identity behind the face coordinates (docs/math.md#closed-form-in-3d): Σ_k A_k n_k = 0 and, with the rest
 /// traction c_d n_k, the face terms alone carry the non-affine part (a sanity check that
 /// the reproduction test is not vacuous: dropping the face terms breaks it).
 #[test]
@@ -737,11 +650,11 @@ fn oracle_self_convergence_and_gauss_law() {
     assert!(pou < 1e-11 && rep < 1e-11, "oracle: PoU {pou:.2e}, reproduction {rep:.2e}");
 }
 
-/// Points at 1e-6 of the face size (Appendix A asks for this check of every moment): the
-/// problem's own conditioning (∂/∂x ~ 1/distance) limits both sides to about 1e-10 here.
+/// Points at 1e-6 of the face size, a check of every moment (docs/math.md#closed-form-in-3d):
+/// the problem's own conditioning (∂/∂x ~ 1/distance) limits both sides to about 1e-10 here.
 #[test]
 fn a_single_triangle_at_1e_6_seed_0x66() {
-    let mut rng = SplitMix(0x66);
+    let mut rng = Rng(0x66);
     let t = [DVec3::new(0.1, -0.2, 0.3), DVec3::new(1.2, 0.1, 0.0), DVec3::new(0.3, 0.9, 0.4)];
     let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
     let cage = single(t);

@@ -4,7 +4,7 @@
 //! `φ_i = ∫ φ_i(y) ∂G/∂n_y dσ = (1/2π) ∫ φ_i (n·r)/r² dσ` and `ψ_k = −∫_k G dσ`,
 //! `G = log(r)/(2π)`, `r = y − x`. The deformation is `x̃ = Σ φ_i ṽ_i + Σ ψ_k s_k ñ_k`
 //! with `s_k = L_k/L⁰_k` and `ñ_k` the deformed unit normal. `φ_i` equals the trace part
-//! `q_i/(2π)` of the Somigliana coordinates (spec §3, property 3).
+//! `q_i/(2π)` of the Somigliana coordinates (docs/math.md#coordinates).
 //!
 //! Storage per point: `V` numbers `φ`, then `V` numbers `ψ` (one per edge).
 //!

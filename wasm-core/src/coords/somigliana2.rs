@@ -1,4 +1,5 @@
-//! 2D Somigliana coordinates in closed form, in the ν-free layout of spec §3.
+//! 2D Somigliana coordinates in closed form, in the ν-free layout of docs/math.md#nu-free-storage
+//! (derivation: docs/math.md#closed-form-in-2d).
 //!
 //! For a point x strictly inside a counter-clockwise polygon cage, with `r = y − x` and
 //! `n` the outward edge normal, the vertex coordinate of the plane-strain Kelvin state is

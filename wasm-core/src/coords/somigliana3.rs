@@ -1,5 +1,5 @@
 //! Closed-form 3D Somigliana coordinates of triangle cages, in the ν-free layout of
-//! spec §3.
+//! docs/math.md#nu-free-storage.
 //!
 //! # Conventions
 //!
@@ -17,7 +17,7 @@
 //! `T_i = c₁ (q_i I + W_i) + c₂ Q_i` ([`recombine`]; `q_i = tr Q_i`, `W_i v = w_i × v`) and
 //! `K_k n_k = [(3 − 4ν) a_k n_k + g_k] / (16π(1 − ν))` ([`face_kn`]).
 //!
-//! # Derivation (spec Appendix A, "in-plane moments" route)
+//! # Derivation (docs/math.md#closed-form-in-3d, "in-plane moments" route; docs/math.md#edge-integrals)
 //!
 //! For one triangle write `r = h n + ρ`, `h = n·(y − x)` (constant on the face, > 0 when
 //! `x` lies behind it) and `ρ` the in-plane offset from the foot `p` of `x`. A hat function

@@ -93,7 +93,7 @@ pub fn quat_w_positive(m: DMat3) -> DQuat {
 /// quaternion `q`. `cay(Q)` is the skew matrix of the vector `tan(θ/2) · axis = xyz / w`
 /// (up to a fixed linear map), so the blended rotation has quaternion `∝ (w, β·xyz)`,
 /// computed without the division: finite even at 180°, where the Cayley map is singular
-/// (spec §6, numerical guards). At exactly 180° any β > 0 gives the full rotation.
+/// (docs/math.md#half-turn-guard). At exactly 180° any β > 0 gives the full rotation.
 pub fn cayley_blend(q: DQuat, beta: f64) -> DQuat {
     let q = if q.w < 0.0 { -q } else { q };
     if beta == 0.0 {

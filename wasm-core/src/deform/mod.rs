@@ -1,4 +1,4 @@
-//! The deformation pipeline of spec §4: similarity fit, rotations with blend, stretches,
+//! The deformation pipeline (docs/math.md#deformation-pipeline): similarity fit, rotations with blend, stretches,
 //! bulging, traction magnitudes, the equilibrium projection, and the per-point solve
 //! (the last through one pose's coefficients, [`step7::PoseCoefficients`]).
 //!

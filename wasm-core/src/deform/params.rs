@@ -1,4 +1,4 @@
-//! Deformation parameters (spec §4) with their ranges and defaults.
+//! Deformation parameters (docs/math.md#deformation-pipeline) with their ranges and defaults.
 
 use crate::codes::one_of;
 use crate::error::Error;
@@ -42,7 +42,7 @@ impl Bulging {
     }
 }
 
-/// Somigliana deformation parameters. `Params::default()` is the spec's default:
+/// Somigliana deformation parameters. `Params::default()` is the default of docs/math.md#deformation-pipeline:
 /// ν = 0.3, blend 0 (one global rotation), swept-volume bulging with σ = 0 (no bulging).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Params {

@@ -1,5 +1,5 @@
 //! Least-squares similarity `V ≈ s R V⁰ + t` between the rest and the deformed cage
-//! (spec §4, step 1; Umeyama 1991).
+//! (docs/math.md#step-1-similarity-fit; Umeyama 1991).
 //!
 //! Umeyama's rotation `U D Vᵀ` (with `D` fixing the sign of the determinant) is the proper
 //! rotation maximizing `tr(Rᵀ C)` for the cross-covariance `C` of the centred cages; in 3D we

@@ -1,4 +1,4 @@
-//! Steps 1–6 of the Somigliana deformation in 2D (spec §4): everything that depends on
+//! Steps 1–6 of the Somigliana deformation in 2D (docs/math.md#deformation-pipeline): everything that depends on
 //! the deformed cage but not on the points. Step 7 (per point) is the dot product of each
 //! point's stored coordinates with the coefficients of [`super::step7::PoseCoefficients::somigliana2`].
 
@@ -9,7 +9,7 @@ use crate::cage2::{twice_signed_area, Cage2};
 use glam::DVec2;
 use std::f64::consts::PI;
 
-/// Every per-frame quantity of the 2D pipeline, kept for inspection (the teaching tool shows
+/// Every per-pose quantity of the 2D pipeline, kept for inspection (the teaching tool shows
 /// them) and for building the per-point coefficients.
 #[derive(Debug, Clone)]
 pub struct Pose2 {
@@ -33,7 +33,7 @@ pub struct Pose2 {
     pub net_force: DVec2,
 }
 
-/// Vertex normals `normalize(Σ_{e∋i} L⁰_e · perp(b_e − a_e))` of the cage `v` (spec §4, step 3).
+/// Vertex normals `normalize(Σ_{e∋i} L⁰_e · perp(b_e − a_e))` of the cage `v` (docs/math.md#step-3-vertex-rotations).
 pub fn vertex_normals2(cage: &Cage2, v: &[DVec2], rest_len: &[f64]) -> Vec<DVec2> {
     let mut out = vec![DVec2::ZERO; cage.len()];
     for k in 0..cage.len() {

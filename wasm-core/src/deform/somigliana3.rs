@@ -1,4 +1,4 @@
-//! Steps 1–6 of the Somigliana deformation in 3D (spec §4): everything that depends on
+//! Steps 1–6 of the Somigliana deformation in 3D (docs/math.md#deformation-pipeline): everything that depends on
 //! the deformed cage but not on the points. Step 7 (per point) is the dot product of each
 //! point's stored coordinates with the coefficients of [`super::step7::PoseCoefficients::somigliana3`].
 //!
@@ -9,9 +9,9 @@
 //! Tangential stretch: `F_k` is the 3×2 map from the rest face's in-plane frame to the
 //! deformed edge vectors; its singular values σ₁, σ₂ are the face's tangential stretches,
 //! `A_k/A⁰_k = σ₁σ₂` and `½√(‖F_k‖² + 2A_k/A⁰_k) = (σ₁+σ₂)/2`. (Un-rotating the deformed
-//! edges by `R_kᵀ` and projecting on the rest plane, as the spec words it, gives the same
-//! `F_k` when β = 1 and a smaller one otherwise; the intrinsic form keeps the stated identity
-//! exact for every β.)
+//! edges by `R_kᵀ` and projecting on the rest plane gives the same `F_k` when β = 1 and a
+//! smaller one otherwise; the intrinsic form keeps the stated identity exact for every β:
+//! docs/math.md#step-4-stretches.)
 
 use super::linalg::{cayley_blend, cayley_vector, from_cayley_vector, quat_w_positive, sym_pinv};
 use super::params::{Bulging, Params};
@@ -20,7 +20,7 @@ use crate::cage3::Cage3;
 use glam::{DMat3, DQuat, DVec3};
 use std::f64::consts::PI;
 
-/// Every per-frame quantity of the 3D pipeline.
+/// Every per-pose quantity of the 3D pipeline.
 #[derive(Debug, Clone)]
 pub struct Pose3 {
     /// Step 1: the least-squares similarity `V ≈ s R V⁰ + t`.

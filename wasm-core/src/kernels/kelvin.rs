@@ -1,4 +1,4 @@
-//! The Kelvin state: displacement and traction kernels of linear elasticity (spec §2),
+//! The Kelvin state: displacement and traction kernels of linear elasticity (docs/math.md#kelvin-kernels),
 //! evaluated pointwise. Used by the quadrature oracles in the tests; the production
 //! coordinates never call these (they use the ν-free closed forms).
 //!
@@ -21,7 +21,7 @@ pub fn displacement3(r: DVec3, nu: f64) -> DMat3 {
     (DMat3::IDENTITY * ((3.0 - 4.0 * nu) / l) + rr * (1.0 / (l * l * l))) * c
 }
 
-/// 3D traction kernel `T(r, n)` of spec §2.
+/// 3D traction kernel `T(r, n)` (docs/math.md#kelvin-kernels).
 pub fn traction3(r: DVec3, n: DVec3, nu: f64) -> DMat3 {
     let l = r.length();
     let nr = n.dot(r);
@@ -41,7 +41,7 @@ pub fn displacement2(r: DVec2, nu: f64) -> DMat2 {
     (DMat2::IDENTITY * (-(3.0 - 4.0 * nu) * 0.5 * l2.ln()) + rr * (1.0 / l2)) * c
 }
 
-/// 2D traction kernel `T(r, n)` of spec §2.
+/// 2D traction kernel `T(r, n)` (docs/math.md#kelvin-kernels).
 pub fn traction2(r: DVec2, n: DVec2, nu: f64) -> DMat2 {
     let l2 = r.length_squared();
     let nr = n.dot(r);
@@ -52,7 +52,7 @@ pub fn traction2(r: DVec2, n: DVec2, nu: f64) -> DMat2 {
     (DMat2::IDENTITY * nr + anti) * c1 + rr * c2
 }
 
-/// `c₁, c₂` of the ν-free recombination `T_i = c₁ (q_i I + W_i) + c₂ Q_i` (spec §3).
+/// `c₁, c₂` of the ν-free recombination `T_i = c₁ (q_i I + W_i) + c₂ Q_i` (docs/math.md#nu-free-storage).
 pub fn traction_factors(dim: usize, nu: f64) -> (f64, f64) {
     if dim == 3 {
         ((1.0 - 2.0 * nu) / (8.0 * PI * (1.0 - nu)), 3.0 / (8.0 * PI * (1.0 - nu)))
@@ -61,7 +61,7 @@ pub fn traction_factors(dim: usize, nu: f64) -> (f64, f64) {
     }
 }
 
-/// Rest traction magnitude `c_d = 2μ(1 + dν/(1−2ν))` of the identity map (spec §3).
+/// Rest traction magnitude `c_d = 2μ(1 + dν/(1−2ν))` of the identity map (docs/math.md#nu-free-storage).
 pub fn rest_traction(dim: usize, nu: f64) -> f64 {
     2.0 * (1.0 + dim as f64 * nu / (1.0 - 2.0 * nu))
 }

@@ -1,4 +1,4 @@
-//! Kelvin kernels (spec §2) and quadrature rules.
+//! Kelvin kernels (docs/math.md#kelvin-kernels) and quadrature rules.
 //!
 //! Quadrature is used only as a test oracle and for exact low-degree integrals
 //! (the bilinear side patches of the swept volume); the production coordinates are

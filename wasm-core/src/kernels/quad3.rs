@@ -13,7 +13,7 @@
 //! exponentially. The default rule ([`QuadOptions::for_tol`]) reaches about 1e-13
 //! relative accuracy on the Kelvin-type kernels (`r^-1 … r^-3` times polynomials).
 //!
-//! Conventions as in spec §2: `r = y − x`, outward normal `n = normalize((b − a) × (c − a))`.
+//! Conventions as in docs/math.md#kelvin-kernels: `r = y − x`, outward normal `n = normalize((b − a) × (c − a))`.
 //!
 //! # References
 //! J. Chen, F. de Goes, M. Desbrun, *Somigliana Coordinates: an elasticity-derived approach

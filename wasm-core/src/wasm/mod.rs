@@ -78,13 +78,10 @@ impl RawCage {
         self.cage.face_count() as u32
     }
 
-    /// `true` when the input had the opposite orientation and was reversed (a warning).
+    /// `true` when the input had the opposite orientation and the cage is used reversed (a warning).
     #[wasm_bindgen(getter)]
     pub fn reoriented(&self) -> bool {
-        match &self.cage {
-            AnyCage::D2(c) => c.reversed,
-            AnyCage::D3(c) => c.flipped,
-        }
+        self.cage.reoriented()
     }
 
     /// The oriented faces (3D: 3 indices per face; 2D: 2 indices per edge, counter-clockwise).
@@ -240,7 +237,7 @@ impl RawCoordinates {
     /// The largest partition-of-unity error over this shard's points (Somigliana at `nu`).
     #[wasm_bindgen(js_name = partitionOfUnityError)]
     pub fn partition_of_unity_error(&self, nu: f64) -> Result<f64, JsError> {
-        crate::engine::validate_nu(nu).map_err(js_err)?;
+        crate::deform::params::check_nu(nu).map_err(js_err)?;
         Ok(self.coords.partition_of_unity_error(nu))
     }
 

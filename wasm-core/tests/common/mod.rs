@@ -1,4 +1,5 @@
-//! Shared helpers of the native tests: a seeded RNG and 2D test polygons.
+//! Shared helpers of the native tests: a seeded RNG, flat arrays and 2D test polygons
+//! (3D cages in [`shapes3`]).
 #![allow(dead_code)]
 
 pub mod shapes3;
@@ -33,6 +34,19 @@ impl Rng {
     pub fn vec_in(&mut self, lo: glam::DVec3, hi: glam::DVec3) -> glam::DVec3 {
         glam::DVec3::new(self.range(lo.x, hi.x), self.range(lo.y, hi.y), self.range(lo.z, hi.z))
     }
+    /// Uniform in `0..n`.
+    pub fn index(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+    /// Uniform barycentric coordinates of a triangle.
+    pub fn bary(&mut self) -> [f64; 3] {
+        let (mut u, mut v) = (self.f(), self.f());
+        if u + v > 1.0 {
+            u = 1.0 - u;
+            v = 1.0 - v;
+        }
+        [1.0 - u - v, u, v]
+    }
     /// A random unit vector.
     pub fn unit(&mut self) -> glam::DVec3 {
         loop {
@@ -47,6 +61,10 @@ impl Rng {
 
 pub fn flat2(v: &[DVec2]) -> Vec<f64> {
     v.iter().flat_map(|p| [p.x, p.y]).collect()
+}
+
+pub fn flat3(v: &[glam::DVec3]) -> Vec<f64> {
+    v.iter().flat_map(|p| [p.x, p.y, p.z]).collect()
 }
 
 /// Test polygons: (name, counter-clockwise vertices).

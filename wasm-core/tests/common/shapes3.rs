@@ -7,10 +7,13 @@ use somigliana_core::cage3::Cage3;
 /// The shared seeded RNG, under the name the 3D tests use.
 pub use super::Rng as SplitMix64;
 
+/// Flat face indices, 3 per triangle.
+pub fn indices(f: &[[usize; 3]]) -> Vec<u32> {
+    f.iter().flat_map(|t| t.map(|i| i as u32)).collect()
+}
+
 pub fn build(v: &[DVec3], f: &[[usize; 3]]) -> Cage3 {
-    let pos: Vec<f64> = v.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-    let idx: Vec<u32> = f.iter().flat_map(|t| t.map(|i| i as u32)).collect();
-    Cage3::new(&pos, &idx).expect("test cage must be valid")
+    Cage3::new(&super::flat3(v), &indices(f)).expect("test cage must be valid")
 }
 
 /// Splits every triangle into four (conforming midpoint subdivision).
