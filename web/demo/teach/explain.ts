@@ -1,5 +1,6 @@
-// The explanation panel: the seven steps of the Somigliana deformation (spec §4), each with its
-// formula (KaTeX) and the current numbers of the cage on screen.
+// The explanation panel: the seven steps of the Somigliana deformation
+// (docs/math.md#deformation-pipeline), each with its formula (KaTeX) and the current numbers of
+// the cage on screen.
 
 import katex from 'katex';
 import type { PipelineParams, Pose, V2 } from './pipeline2.ts';

@@ -1,10 +1,10 @@
-// The 2D Somigliana deformation pipeline of the specification (§4, steps 1–7), recomputed in
-// TypeScript for display only: the teaching tool shows every intermediate number. The page's
-// deformation itself comes from the library; `solvePoint` (step 7) lets the page check that
-// these numbers reproduce the library's output.
+// The 2D Somigliana deformation pipeline (docs/math.md#deformation-pipeline, steps 1–7),
+// recomputed in TypeScript for display only: the teaching tool shows every intermediate number.
+// The page's deformation itself comes from the library; `solvePoint` (step 7) lets the page
+// check that these numbers reproduce the library's output.
 //
-// Conventions: the cage is counter-clockwise (the page reorients it before use), edge k joins
-// vertices k and k+1, outward normal n = (e.y, −e.x)/|e|, μ = 1.
+// Conventions (docs/math.md#conventions): the cage is counter-clockwise (the page reorients it
+// before use), edge k joins vertices k and k+1, outward normal n = (e.y, −e.x)/|e|, μ = 1.
 
 import type { Bulging } from '../../src/index.ts';
 
@@ -116,7 +116,8 @@ function edgeData(v: Float64Array): { length: number[]; normal: V2[] } {
 export function pose(rest: Float64Array, def: Float64Array, p: PipelineParams): Pose {
   const n = rest.length / 2;
   const beta = p.blend;
-  // Step 1: Umeyama in 2D. With a = v⁰ − c⁰, b = v − c: R maximizes Σ a·Rᵀb, so its angle is
+  // Step 1 (docs/math.md#step-1-similarity-fit):
+  // Umeyama in 2D. With a = v⁰ − c⁰, b = v − c: R maximizes Σ a·Rᵀb, so its angle is
   // atan2(Σ a×b, Σ a·b); s = tr(ΣD)/var(V⁰) = |(Σ a·b, Σ a×b)| / Σ|a|².
   const c0: V2 = [0, 0];
   const c1: V2 = [0, 0];
@@ -147,19 +148,21 @@ export function pose(rest: Float64Array, def: Float64Array, p: PipelineParams): 
     registered[2 * i + 1] = scale * r[1] + translation[1];
   }
 
-  // Step 2: edge rotations, blended in Cayley space relative to R.
+  // Step 2 (docs/math.md#step-2-face-rotations; a 2D face is an edge):
+  // edge rotations, blended in Cayley space relative to R.
   const e0 = edgeData(rest);
   const e1 = edgeData(def);
   const edgeLocal = e0.normal.map((m, k) => Math.atan2(cross(m, e1.normal[k]), dot(m, e1.normal[k])));
   const edgeAngle = edgeLocal.map((a) => angle + cayleyBlend(wrap(a - angle), beta));
 
-  // Step 3: vertex rotations from the length-weighted vertex normals.
+  // Step 3 (docs/math.md#step-3-vertex-rotations):
+  // vertex rotations from the length-weighted vertex normals.
   const vn0 = vertexNormals(rest, e0.length);
   const vn1 = vertexNormals(def, e0.length);
   const vertexLocal = vn0.map((m, i) => Math.atan2(cross(m, vn1[i]), dot(m, vn1[i])));
   const vertexAngle = vertexLocal.map((a) => angle + cayleyBlend(wrap(a - angle), beta));
 
-  // Step 4: stretches.
+  // Step 4: stretches (docs/math.md#step-4-stretches).
   const lambda = e0.length.map((l0, k) => beta * (e1.length[k] / l0) + (1 - beta) * scale);
   const registeredArea = (scale * scale * twice(rest)) / 2;
   const bulge: number[] = [];
@@ -187,12 +190,13 @@ export function pose(rest: Float64Array, def: Float64Array, p: PipelineParams): 
     for (let k = 0; k < n; k++) bulge.push(0);
   }
 
-  // Step 5: traction magnitudes and directions.
+  // Step 5: traction magnitudes and directions (docs/math.md#step-5-traction-magnitudes).
   const nu = p.nu;
   const magnitude = eta.map((h, k) => 2 * (h + (nu / (1 - 2 * nu)) * (h + lambda[k])));
   const direction = edgeAngle.map((a, k) => rot(a, e0.normal[k]));
 
-  // Step 6: m' = m − B⁻¹Aᵀ(AB⁻¹Aᵀ)⁻¹Am with A = [A⁰_k t_k], B = diag(A⁰): row k of B⁻¹Aᵀ is
+  // Step 6 (docs/math.md#step-6-equilibrium):
+  // m' = m − B⁻¹Aᵀ(AB⁻¹Aᵀ)⁻¹Am with A = [A⁰_k t_k], B = diag(A⁰): row k of B⁻¹Aᵀ is
   // t_k, AB⁻¹Aᵀ = G = Σ A⁰_k t_k t_kᵀ and Am = f = Σ A⁰_k m_k t_k (the net force).
   let gxx = 0;
   let gxy = 0;
@@ -302,8 +306,9 @@ export function edgeVector(stored: ArrayLike<number>, at: number, n0: V2, nu: nu
 }
 
 /**
- * Step 7 for one point from its stored Somigliana row (per vertex [Qxx, Qyy, Qxy, w], then per
- * edge [l, gx, gy]): x̃ = M⁻¹ [Σ_i R_i T_i R_iᵀ ṽ_i + Σ_k m'_k R_k K_k n⁰_k], M = Σ_i R_i T_i R_iᵀ.
+ * Step 7 (docs/math.md#step-7-per-point) for one point from its stored Somigliana row (per vertex
+ * [Qxx, Qyy, Qxy, w], then per edge [l, gx, gy]; docs/math.md#storage-order):
+ * x̃ = M⁻¹ [Σ_i R_i T_i R_iᵀ ṽ_i + Σ_k m'_k R_k K_k n⁰_k], M = Σ_i R_i T_i R_iᵀ.
  */
 export function solvePoint(row: ArrayLike<number>, def: Float64Array, ps: Pose, nu: number): V2 {
   const n = def.length / 2;
