@@ -1,7 +1,8 @@
-//! The 3D deformation pipeline (docs/math.md#deformation-pipeline): the similarity
-//! guarantees for every mode, the swept-volume identity, the Cayley guard
-//! (docs/math.md#half-turn-guard), and partition of unity / reproduction on the project's
-//! model cages (public/models).
+//! The 3D deformation pipeline (docs/math.md#deformation-pipeline): the parameters matter,
+//! the swept-volume sign, the Cayley guard (docs/math.md#half-turn-guard), the storage's
+//! kernels and order, and partition of unity / reproduction on the project's model cages
+//! (public/models). The similarity guarantees for every mode on random cages, poses and
+//! similarities are property tests: prop_pipeline.rs.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -76,53 +77,8 @@ fn deform(cage: &Cage3, pts: &[f64], def: &[DVec3], p: &Params) -> Vec<f64> {
     out
 }
 
-fn random_quat(rng: &mut Rng) -> DQuat {
-    DQuat::from_xyzw(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize()
-}
-
-#[test]
-fn similarity_guarantees_for_every_mode_seed_0x3d() {
-    let mut rng = Rng(0x3d);
-    for (name, cage) in [("cube", cube_cage()), ("bar", bar_cage())] {
-        let pts = random_inside(&cage, &mut rng, 10);
-        let def: Vec<DVec3> = cage
-            .verts
-            .iter()
-            .map(|v| *v + DVec3::new(rng.range(-0.08, 0.08), rng.range(-0.08, 0.08), rng.range(-0.08, 0.08)) + DVec3::new(0.0, 0.1 * v.x * v.x, 0.0))
-            .collect();
-        for blend in [0.0, 0.5, 1.0] {
-            for bulging in [Bulging::None, Bulging::SolidAngle, Bulging::SweptVolume] {
-                for sigma in [0.0, 1.5] {
-                    for nu in [0.0, 0.3, 0.45] {
-                        let p = Params { nu, blend, bulging, sigma };
-                        let (s, q, t) = (rng.range(0.3, 3.0), random_quat(&mut rng), DVec3::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)));
-                        let sim = |x: DVec3| q * x * s + t;
-                        let tol = 1e-9 * cage.diameter;
-                        let tag = format!("{name} {p:?}");
-                        let rest = deform(&cage, &pts, &cage.verts, &p);
-                        for (a, b) in rest.iter().zip(&pts) {
-                            assert!((a - b).abs() < tol, "{tag}: rest pose moved a point ({a} vs {b})");
-                        }
-                        let simcage: Vec<DVec3> = cage.verts.iter().map(|v| sim(*v)).collect();
-                        let out = deform(&cage, &pts, &simcage, &p);
-                        for i in 0..pts.len() / 3 {
-                            let want = sim(DVec3::from_slice(&pts[3 * i..]));
-                            assert!((DVec3::from_slice(&out[3 * i..]) - want).length() < tol * s, "{tag}: similar cage");
-                        }
-                        let base = deform(&cage, &pts, &def, &p);
-                        let moved: Vec<DVec3> = def.iter().map(|v| sim(*v)).collect();
-                        let out = deform(&cage, &pts, &moved, &p);
-                        for i in 0..pts.len() / 3 {
-                            let want = sim(DVec3::from_slice(&base[3 * i..]));
-                            let got = DVec3::from_slice(&out[3 * i..]);
-                            assert!((got - want).length() < tol * s, "{tag}: equivariance {got:?} vs {want:?}");
-                        }
-                    }
-                }
-            }
-        }
-    }
-}
+// Rest pose, similarity invariance and equivariance for every mode, random similarities and
+// poses, half turns: prop_pipeline.rs.
 
 #[test]
 fn bulging_and_blend_change_the_shape() {
@@ -147,17 +103,9 @@ fn bulging_and_blend_change_the_shape() {
     }
 }
 
+/// The sign of a swept volume (the sum over random poses: prop_pipeline.rs).
 #[test]
-fn swept_volumes_sum_to_the_volume_change_seed_77() {
-    let mut rng = Rng(77);
-    let cage = bar_cage();
-    for _ in 0..5 {
-        let reg: Vec<DVec3> = cage.verts.iter().map(|v| *v * 1.1 + DVec3::new(0.2, -0.1, 0.3)).collect();
-        let def: Vec<DVec3> = reg.iter().map(|v| *v + DVec3::new(rng.range(-0.1, 0.1), rng.range(-0.1, 0.1), rng.range(-0.1, 0.1))).collect();
-        let sum: f64 = cage.faces.iter().map(|f| swept_volume([reg[f[0]], reg[f[1]], reg[f[2]]], [def[f[0]], def[f[1]], def[f[2]]])).sum();
-        let want = cage.volume_of(&def) - cage.volume_of(&reg);
-        assert!((sum - want).abs() < 1e-12 * cage.volume_of(&reg), "Σ swept {sum} vs Δvol {want}");
-    }
+fn swept_volume_sign() {
     // Sign: a triangle pushed outward along its normal sweeps a positive volume A·h.
     let t = [DVec3::ZERO, DVec3::X, DVec3::Y];
     let moved = t.map(|p| p + DVec3::Z * 0.25);
@@ -232,12 +180,11 @@ fn bipyramid_cage() -> Cage3 {
     Cage3::new(&p, &f).unwrap()
 }
 
-/// f32 storage (the grouped kernels for β = 0 and for β > 0) against f64 storage (the
-/// general dense kernel in f64) for every mode, on cages whose vertex and face counts do
-/// and do not divide by four. A wrong sign or index in the grouped kernel moves points by
-/// a fraction of the cage size; f32 rounding moves them by about 1e-6 of it.
+/// The kernel each storage gets (grouped for f32 β = 0 and β > 0, dense for f64), and f32
+/// against f64 on one fixed pose per cage, the horse's included when ../shared/data has it
+/// (random cages, poses and ν: prop_pipeline.rs).
 #[test]
-fn f32_kernels_match_f64_storage_on_every_mode_seed_0xf32() {
+fn f32_kernels_match_f64_storage_on_every_mode() {
     use somigliana_core::deform::step7::Kernel;
     use somigliana_core::engine::build_coefficients;
     let mut cages = vec![("bipyramid", bipyramid_cage()), ("cube", cube_cage()), ("bar", bar_cage())];
@@ -253,11 +200,13 @@ fn f32_kernels_match_f64_storage_on_every_mode_seed_0xf32() {
         let c32 = precompute(&any, Method::Somigliana, &pts, 0..n, PrecomputeOptions::default(), None).unwrap();
         let opts = PrecomputeOptions { precision: Precision::F64, ..Default::default() };
         let c64 = precompute(&any, Method::Somigliana, &pts, 0..n, opts, None).unwrap();
-        let q = random_quat(&mut rng);
-        let def: Vec<DVec3> = cage.verts.iter().map(|v| q * (*v * 1.3) + DVec3::new(0.4, -2.0, 1.0) + DVec3::new(rng.range(-0.2, 0.2), rng.range(-0.2, 0.2), rng.range(-0.2, 0.2)) * cage.diameter).collect();
+        let q = DQuat::from_axis_angle(DVec3::new(0.3, -1.0, 0.5).normalize(), 0.8);
+        let def: Vec<DVec3> = cage.verts.iter().enumerate().map(|(i, v)| {
+            let k = i as f64;
+            q * (*v * 1.3) + DVec3::new(0.4, -2.0, 1.0) + DVec3::new(k.sin(), (2.0 * k).cos(), (3.0 * k).sin()) * 0.2 * cage.diameter
+        }).collect();
         for blend in [0.0, 0.5, 1.0] {
-            for (bulging, sigma) in [(Bulging::None, 0.0), (Bulging::SolidAngle, 1.0), (Bulging::SweptVolume, 0.7)] {
-                let nu = rng.range(0.0, 0.45);
+            for (bulging, sigma, nu) in [(Bulging::None, 0.0, 0.0), (Bulging::SolidAngle, 1.0, 0.3), (Bulging::SweptVolume, 0.7, 0.45)] {
                 let p = Params { nu, blend, bulging, sigma };
                 let f32s = build_coefficients(&any, Method::Somigliana, Precision::F32, &flat(&def), &p).unwrap();
                 let f64s = build_coefficients(&any, Method::Somigliana, Precision::F64, &flat(&def), &p).unwrap();
@@ -301,23 +250,5 @@ fn rows_are_stored_grouped_by_four_and_read_back_in_logical_order() {
     assert_eq!(stored[45 + 16 + 4 + 3], logical[45 + 4 * 5 + 3]);
 }
 
-/// The precompute shares each edge's integrals between its two faces within a point (a memo
-/// rewritten by each edge's first face for every point): over many points in one run its rows
-/// equal, bit for bit, those of `somigliana3_point` computing every point afresh.
-#[test]
-fn precompute_rows_equal_fresh_per_point_coordinates_seed_0xed9e() {
-    let mut rng = Rng(0xED9E);
-    for cage in [bipyramid_cage(), bar_cage()] {
-        let any = AnyCage::D3(cage.clone());
-        let pts = random_inside(&cage, &mut rng, 25);
-        let opts = PrecomputeOptions { precision: Precision::F64, ..Default::default() };
-        let c = precompute(&any, Method::Somigliana, &pts, 0..25, opts, None).unwrap();
-        let (nv, nf) = (cage.len(), cage.faces.len());
-        for (i, p) in pts.chunks_exact(3).enumerate() {
-            let (mut v, mut f) = (vec![0.0; 9 * nv], vec![0.0; 4 * nf]);
-            somigliana3_point(&cage.verts, &cage.faces, DVec3::from_slice(p), &mut v, &mut f);
-            let fresh: Vec<f64> = v.iter().chain(&f).copied().collect();
-            assert_eq!(c.row(i), fresh, "point {i} of a {nv}-vertex cage");
-        }
-    }
-}
+// The precompute's rows against fresh per-point coordinates on random cages and points:
+// prop_pipeline.rs.

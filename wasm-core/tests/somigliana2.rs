@@ -1,6 +1,6 @@
-//! 2D Somigliana coordinates: closed form vs adaptive quadrature, exact properties
-//! (partition of unity, reproduction), ν-free recombination, and the deformation's
-//! similarity guarantees.
+//! 2D Somigliana coordinates: closed form vs adaptive quadrature, ν-free recombination, the
+//! parameters matter, f32 storage. Partition of unity, reproduction and the deformation's
+//! similarity guarantees at random points and similarities: prop_coords.rs, prop_pipeline.rs.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -13,7 +13,7 @@ use somigliana_core::coords::somigliana2::{face_kn, recombine, somigliana2_point
 use somigliana_core::deform::{Bulging, Params};
 use somigliana_core::engine::deform_f64;
 use somigliana_core::kernels::gauss::{fixed, gauss_legendre01};
-use somigliana_core::kernels::kelvin::{displacement2, rest_traction, traction2};
+use somigliana_core::kernels::kelvin::{displacement2, traction2};
 use somigliana_core::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
 
 /// Integrates `f(y, s)` along edge a→b (s = arclength) by a 30-point Gauss–Legendre rule
@@ -121,45 +121,8 @@ fn closed_form_matches_adaptive_quadrature_seed_11() {
     eprintln!("worst relative difference closed form vs quadrature: {worst:e}");
 }
 
-#[test]
-fn partition_of_unity_and_reproduction_near_the_cage_seed_23() {
-    let mut rng = Rng(23);
-    for (name, poly) in polygons() {
-        for reversed in [false, true] {
-            let mut p = poly.clone();
-            if reversed {
-                p.reverse();
-            }
-            let cage = Cage2::new(&flat2(&p)).unwrap();
-            assert_eq!(cage.reoriented, reversed);
-            let n = cage.len();
-            let n0 = cage.normals_of(&cage.verts);
-            let pts = interior_points(&cage, &mut rng, 20, &[1e-1, 1e-3, 1e-5, 1e-6]);
-            assert!(pts.len() > 40, "{name}: too few test points");
-            for nu in [0.0, 0.3, 0.45] {
-                let cd = rest_traction(2, nu);
-                for &(x, d) in &pts {
-                    let (mut v, mut f) = (vec![0.0; 4 * n], vec![0.0; 3 * n]);
-                    somigliana2_point(&cage, x, &mut v, &mut f);
-                    let mut sum = DMat2::ZERO;
-                    let mut rep = DVec2::ZERO;
-                    for i in 0..n {
-                        let t = recombine(&v[4 * i..4 * i + 4], nu);
-                        sum += t;
-                        rep += t * cage.verts[i];
-                    }
-                    for k in 0..n {
-                        rep += face_kn(&f[3 * k..3 * k + 3], n0[k], nu) * cd;
-                    }
-                    let pou = (sum - DMat2::IDENTITY).to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                    assert!(pou <= 1e-10, "{name} (reversed {reversed}), ν {nu}, x {x:?} δ {d}: partition of unity error {pou:e}");
-                    let err = (rep - x).length();
-                    assert!(err <= 1e-10 * cage.diameter, "{name} (reversed {reversed}), ν {nu}, x {x:?} δ {d}: reproduction error {err:e}");
-                }
-            }
-        }
-    }
-}
+// Partition of unity and reproduction at random points near the cage, either orientation,
+// every ν: prop_coords.rs.
 
 #[test]
 fn nu_free_storage_recombines_to_the_full_kernels() {
@@ -206,58 +169,8 @@ fn deform_all(cage: &Cage2, pts: &[f64], def: &[DVec2], p: &Params) -> Vec<f64> 
     out
 }
 
-fn all_params() -> Vec<Params> {
-    let mut v = Vec::new();
-    for blend in [0.0, 0.5, 1.0] {
-        for bulging in [Bulging::None, Bulging::SolidAngle, Bulging::SweptVolume] {
-            for sigma in [0.0, 1.5] {
-                for nu in [0.0, 0.3, 0.45] {
-                    v.push(Params { nu, blend, bulging, sigma });
-                }
-            }
-        }
-    }
-    v
-}
-
-#[test]
-fn deformation_similarity_guarantees_seed_0x5eed() {
-    let mut rng = Rng(0x5eed);
-    for (name, poly) in polygons() {
-        let cage = Cage2::new(&flat2(&poly)).unwrap();
-        let pts: Vec<f64> = interior_points(&cage, &mut rng, 12, &[1e-3]).iter().flat_map(|(p, _)| [p.x, p.y]).collect();
-        // A generic deformed cage: random perturbation of the rest cage.
-        let def: Vec<DVec2> = cage.verts.iter().map(|v| *v + DVec2::new(rng.range(-0.2, 0.2), rng.range(-0.2, 0.2))).collect();
-        for p in all_params() {
-            // A random similarity.
-            let (s, ang, t) = (rng.range(0.3, 3.0), rng.range(-3.1, 3.1), DVec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)));
-            let sim = |x: DVec2| DMat2::from_angle(ang) * x * s + t;
-            let tag = format!("{name}, {p:?}, s {s:.3} angle {ang:.3}");
-            // 1. The rest cage reproduces every point.
-            let out = deform_all(&cage, &pts, &cage.verts, &p);
-            for (a, b) in out.iter().zip(&pts) {
-                assert!((a - b).abs() < 1e-10 * cage.diameter, "{tag}: rest pose moved a point: {a} vs {b}");
-            }
-            // 2. A similarity of the rest cage maps every point by that similarity.
-            let simcage: Vec<DVec2> = cage.verts.iter().map(|v| sim(*v)).collect();
-            let out = deform_all(&cage, &pts, &simcage, &p);
-            for i in 0..pts.len() / 2 {
-                let want = sim(DVec2::new(pts[2 * i], pts[2 * i + 1]));
-                let got = DVec2::new(out[2 * i], out[2 * i + 1]);
-                assert!((got - want).length() < 1e-9 * s * cage.diameter, "{tag}: similar cage: {got:?} vs {want:?}");
-            }
-            // 3. Equivariance: deform(S(V)) = S(deform(V)).
-            let base = deform_all(&cage, &pts, &def, &p);
-            let moved: Vec<DVec2> = def.iter().map(|v| sim(*v)).collect();
-            let out = deform_all(&cage, &pts, &moved, &p);
-            for i in 0..pts.len() / 2 {
-                let want = sim(DVec2::new(base[2 * i], base[2 * i + 1]));
-                let got = DVec2::new(out[2 * i], out[2 * i + 1]);
-                assert!((got - want).length() < 1e-9 * s * cage.diameter, "{tag}: equivariance: {got:?} vs {want:?}");
-            }
-        }
-    }
-}
+// Rest pose, similarity invariance and equivariance for every mode and random similarities:
+// prop_pipeline.rs.
 
 #[test]
 fn parameters_change_the_deformation() {
