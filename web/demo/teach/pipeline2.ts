@@ -7,6 +7,7 @@
 // before use), edge k joins vertices k and k+1, outward normal n = (e.y, −e.x)/|e|, μ = 1.
 
 import type { Bulging } from '../../src/index.ts';
+import { twiceArea } from './geometry.ts';
 
 export type V2 = [number, number];
 
@@ -164,7 +165,7 @@ export function pose(rest: Float64Array, def: Float64Array, p: PipelineParams): 
 
   // Step 4: stretches (docs/math.md#step-4-stretches).
   const lambda = e0.length.map((l0, k) => beta * (e1.length[k] / l0) + (1 - beta) * scale);
-  const registeredArea = (scale * scale * twice(rest)) / 2;
+  const registeredArea = (scale * scale * twiceArea(rest)) / 2;
   const bulge: number[] = [];
   let eta: number[];
   if (p.bulging === 'solid-angle') {
@@ -181,7 +182,7 @@ export function pose(rest: Float64Array, def: Float64Array, p: PipelineParams): 
       // Signed area of the quad (deformed a, deformed b, registered b, registered a): positive
       // where the deformed edge lies outside the registered one.
       const quad = [def[2 * k], def[2 * k + 1], def[2 * b], def[2 * b + 1], registered[2 * b], registered[2 * b + 1], registered[2 * k], registered[2 * k + 1]];
-      const swept = twice(quad) / 2;
+      const swept = twiceArea(quad) / 2;
       bulge.push(swept);
       return p.sigma === 0 ? l : l * Math.exp((p.sigma * p.sigma * swept) / registeredArea);
     });
@@ -247,16 +248,6 @@ export function pose(rest: Float64Array, def: Float64Array, p: PipelineParams): 
     balanced,
     netForceAfter: after,
   };
-}
-
-function twice(p: ArrayLike<number>): number {
-  const n = p.length / 2;
-  let a = 0;
-  for (let i = 0; i < n; i++) {
-    const j = (i + 1) % n;
-    a += p[2 * i] * p[2 * j + 1] - p[2 * j] * p[2 * i + 1];
-  }
-  return a;
 }
 
 /** Pseudo-inverse of the symmetric 2×2 [[a, b], [b, c]] as [xx, xy, yy] (eigenvalues below 1e-12 × the largest dropped). */
