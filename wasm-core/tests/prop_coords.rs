@@ -145,14 +145,18 @@ fn mvc2_reproduction_and_positivity() {
 // ---------------------------------------------------------------- 3D
 
 /// A 3D cage: the fixed test cages (a box, the icosphere of level 2, the L-block, whose
-/// reflex faces' planes cut through the interior) under a random rigid motion, or a random
-/// convex or star-shaped mesh; with its name and whether it is convex.
+/// reflex faces' planes cut through the interior, a torus) under a random rigid motion, or a
+/// random convex or star-shaped mesh; with its name and whether it is convex.
 fn cage3() -> impl Strategy<Value = (String, Cage3, bool)> {
-    let fixed = (0usize..3, sim3(1.0..1.0001, 3.0)).prop_map(|(i, s)| {
+    let fixed = (0usize..4, sim3(1.0..1.0001, 3.0)).prop_map(|(i, s)| {
         let (name, c, convex) = match i {
             0 => ("box", cube(DVec3::new(-0.3, 0.1, 0.2), DVec3::new(0.7, 1.3, 0.9)), true),
             1 => ("icosphere", icosphere(2), true),
-            _ => ("l-block", l_block(1), false),
+            2 => ("l-block", l_block(1), false),
+            _ => {
+                let (v, f) = torus(12, 8, 1.0, 0.4);
+                ("torus", Cage3::new(&flat3(&v), &idx(&f)).expect("torus"), false)
+            }
         };
         let v: Vec<DVec3> = c.verts.iter().map(|p| s.apply(*p)).collect();
         (name.to_string(), v, c.faces, convex)
@@ -381,6 +385,50 @@ fn green3_stretch_under_similarities() {
         prop_assert!(e1 < 1e-12 && e2 < 1e-12, "rotation {e1:.2e}, similarity {e2:.2e}");
         let mirrored = rest.map(|p| DVec3::new(-p.x, p.y, p.z));
         prop_assert!((green3_stretch(rest, mirrored) - 1.0).abs() < 1e-12);
+        Ok(())
+    });
+}
+
+/// The 3D Somigliana coordinates are covariant under similarities x ↦ s R x + t: the
+/// symmetric part Q_i of a vertex's numbers becomes R Q_i Rᵀ and its axial vector R w_i; a
+/// face's numbers (scalar, vector) become (s·scalar, s R vector). Scales from 0.01 to 1000.
+#[test]
+fn somigliana3_coordinates_are_similarity_covariant() {
+    let scale = (-2.0f64..3.0).prop_map(|e| 10f64.powf(e));
+    let input = (cage3(), (rotation(), scale, -3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0), prop::collection::vec(probe3(DELTAS3), 4));
+    check("Somigliana 3D similarity covariance", 60, input, |((name, cage, _), (q, s, tx, ty, tz), probes)| {
+        let r = DMat3::from_quat(q);
+        let t = DVec3::new(tx, ty, tz);
+        let map = |p: DVec3| r * p * s + t;
+        let mapped: Vec<DVec3> = cage.verts.iter().map(|p| map(*p)).collect();
+        let (nv, nf) = (cage.len(), cage.face_count());
+        let closed = |v: &[DVec3], x: DVec3| {
+            let (mut a, mut b) = (vec![0.0; 9 * nv], vec![0.0; 4 * nf]);
+            somigliana3::somigliana3_point(v, &cage.faces, x, &mut a, &mut b);
+            (a, b)
+        };
+        let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (x, d) in place3(&cage, &probes) {
+            let (av, af) = closed(&cage.verts, x);
+            let (bv, bf) = closed(&mapped, map(x));
+            let (scale_v, scale_f) = (max_abs(&av), max_abs(&af));
+            for i in 0..nv {
+                let o = &av[9 * i..9 * i + 9];
+                let m = DMat3::from_cols_array(&[o[0], o[3], o[4], o[3], o[1], o[5], o[4], o[5], o[2]]);
+                let qr = r * m * r.transpose();
+                let wr = r * DVec3::new(o[6], o[7], o[8]);
+                let expect = [qr.x_axis.x, qr.y_axis.y, qr.z_axis.z, qr.y_axis.x, qr.z_axis.x, qr.z_axis.y, wr.x, wr.y, wr.z];
+                let err = expect.iter().zip(&bv[9 * i..9 * i + 9]).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / scale_v;
+                prop_assert!(err < 1e-11, "{name}, scale {s}, x {x:?} (δ {d}), vertex {i}: {err:.2e}");
+            }
+            for k in 0..nf {
+                let o = &af[4 * k..4 * k + 4];
+                let g = r * DVec3::new(o[1], o[2], o[3]) * s;
+                let expect = [o[0] * s, g.x, g.y, g.z];
+                let err = expect.iter().zip(&bf[4 * k..4 * k + 4]).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / (scale_f * s);
+                prop_assert!(err < 1e-11, "{name}, scale {s}, x {x:?} (δ {d}), face {k}: {err:.2e}");
+            }
+        }
         Ok(())
     });
 }

@@ -162,6 +162,27 @@ pub fn random_mesh() -> impl Strategy<Value = (String, Vec<DVec3>, Vec<[usize; 3
     })
 }
 
+/// A torus (genus 1) with `nu × nv` quads split into triangles, radii `big` and `small`.
+pub fn torus(nu: usize, nv: usize, big: f64, small: f64) -> (Vec<DVec3>, Vec<[usize; 3]>) {
+    let mut v = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            let (a, b) = (2.0 * PI * i as f64 / nu as f64, 2.0 * PI * j as f64 / nv as f64);
+            v.push(DVec3::new((big + small * b.cos()) * a.cos(), (big + small * b.cos()) * a.sin(), small * b.sin()));
+        }
+    }
+    let id = |i: usize, j: usize| (i % nu) * nv + (j % nv);
+    let mut f = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            let q = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
+            f.push([q[0], q[1], q[2]]);
+            f.push([q[0], q[2], q[3]]);
+        }
+    }
+    (v, f)
+}
+
 pub fn octahedron() -> (Vec<DVec3>, Vec<[usize; 3]>) {
     let v = vec![DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z];
     let mut f = Vec::new();
