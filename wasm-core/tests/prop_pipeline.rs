@@ -424,3 +424,36 @@ fn collapsed_poses_give_finite_points_2d() {
         Ok(())
     });
 }
+
+/// Known bug, so not run by default (`cargo test -- --ignored` runs it): with swept-volume
+/// bulging and σ > 0, a pose that collapses the whole cage to one point (the similarity fit's
+/// scale is 0, so is the registered area or volume the swept ones are divided by) gives NaN
+/// points and no error, in 2D and 3D.
+#[test]
+#[ignore = "known bug: swept-volume bulging gives NaN points when the whole cage collapses to a point"]
+fn fully_collapsed_poses_give_finite_points() {
+    let input = (cage3(), cage2(), samples3(8), prop::collection::vec(probe2(&[1e-2]), 8), (-5.0f64..5.0, -5.0f64..5.0, -5.0f64..5.0));
+    check("fully collapsed poses give finite points", 20, input, |((n3, c3), (n2, c2), samples, probes, (x, y, z))| {
+        let any = AnyCage::D3(c3.clone());
+        let pts = inside3(&c3, &samples);
+        prop_assume!(!pts.is_empty());
+        let coords = coords_f64(&any, &pts)?;
+        let def = vec![DVec3::new(x, y, z); c3.len()];
+        let any2 = AnyCage::D2(c2.clone());
+        let pts2 = points2(&c2, &probes);
+        prop_assume!(!pts2.is_empty());
+        let coords2 = coords_f64(&any2, &pts2)?;
+        let def2 = vec![DVec2::new(x, y); c2.len()];
+        for p in all_params() {
+            let mut out = vec![0.0; pts.len()];
+            if deform_f64(&any, &coords, &flat3(&def), &p, &mut out).is_ok() {
+                prop_assert!(out.iter().all(|v| v.is_finite()), "{n3} {p:?}: non-finite point for the cage collapsed to {:?}", def[0]);
+            }
+            let mut out = vec![0.0; pts2.len()];
+            if deform_f64(&any2, &coords2, &flat2(&def2), &p, &mut out).is_ok() {
+                prop_assert!(out.iter().all(|v| v.is_finite()), "{n2} {p:?}: non-finite point for the cage collapsed to {:?}", def2[0]);
+            }
+        }
+        Ok(())
+    });
+}
