@@ -1,7 +1,7 @@
 //! Self-intersection of 3D cages: crafted crossing, touching and folded cases are rejected with
-//! `self-intersection` naming the faces; disjoint and nested closed parts stay valid; the sort
-//! and sweep finds exactly the pairs that a test of every pair finds; and the triangle test
-//! agrees with an independent sampled distance on random triangle pairs.
+//! `self-intersection` naming the faces; disjoint and nested closed parts stay valid; 5 120
+//! faces are checked. (The sort and sweep against a test of every pair, and the triangle test
+//! against a sampled distance, on random input: prop_intersect.rs.)
 
 mod common;
 
@@ -112,110 +112,8 @@ fn folded_neighbours_are_rejected_and_flat_neighbours_are_not() {
     assert!(!faces_intersect(&w, [0, 1, 2], [0, 5, 6], 1e-12), "opposite wedges at a shared vertex");
 }
 
-#[test]
-fn sort_and_sweep_finds_every_pair_that_brute_force_finds() {
-    let mut rng = Rng(0x5eed_1234);
-    for round in 0..40 {
-        // Cubes at random places (many overlap) and one icosphere.
-        let mut parts: Vec<Cage3> = (0..4)
-            .map(|_| {
-                let lo = [rng.range(0.0, 2.0), rng.range(0.0, 2.0), rng.range(0.0, 2.0)];
-                let s = rng.range(0.3, 1.0);
-                boxed(lo, [lo[0] + s, lo[1] + s, lo[2] + s])
-            })
-            .collect();
-        let mut ico = icosphere(1);
-        let at = DVec3::new(rng.range(0.0, 3.0), rng.range(0.0, 3.0), rng.range(0.0, 3.0));
-        for p in &mut ico.verts {
-            *p = *p * 0.6 + at;
-        }
-        parts.push(ico);
-        let (pos, idx) = merged(&parts);
-        let verts: Vec<DVec3> = pos.chunks(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
-        let tris: Vec<[usize; 3]> = idx.chunks(3).map(|f| [f[0] as usize, f[1] as usize, f[2] as usize]).collect();
-        let tol = 1e-9;
-        let mut brute = Vec::new();
-        for f in 0..tris.len() {
-            for g in f + 1..tris.len() {
-                if faces_intersect(&verts, tris[f], tris[g], tol) {
-                    brute.push((f, g));
-                }
-            }
-        }
-        let (pairs, count) = face_intersections(&verts, &tris, tol, usize::MAX);
-        assert_eq!(pairs, brute, "round {round} (seed 0x5eed_1234)");
-        assert_eq!(count, brute.len());
-        // The parts alone are valid: every pair is between two parts.
-        let part_of = |f: usize| if f < 48 { f / 12 } else { 4 };
-        assert!(pairs.iter().all(|&(f, g)| part_of(f) != part_of(g)), "round {round}");
-    }
-}
-
-/// Distance between two triangles by dense sampling of one against the exact point distance to
-/// the other: an upper bound within the sampling step, independent of the edge tests.
-fn sampled_distance(a: [DVec3; 3], b: [DVec3; 3], n: usize) -> f64 {
-    let mut best = f64::INFINITY;
-    for i in 0..=n {
-        for j in 0..=n - i {
-            let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
-            let p = a[0] + (a[1] - a[0]) * u + (a[2] - a[0]) * v;
-            best = best.min(point_triangle_distance(p, b));
-        }
-    }
-    best
-}
-
-/// A certificate that two triangles cross: a chord between two sample points of `a` on opposite
-/// sides of `b`'s plane passes through `b` with a margin (barycentric coordinates ≥ 1e-6).
-fn certainly_crossing(a: [DVec3; 3], b: [DVec3; 3], n: usize) -> bool {
-    let nb = (b[1] - b[0]).cross(b[2] - b[0]);
-    let pts: Vec<DVec3> = (0..=n)
-        .flat_map(|i| (0..=n - i).map(move |j| (i, j)))
-        .map(|(i, j)| a[0] + (a[1] - a[0]) * (i as f64 / n as f64) + (a[2] - a[0]) * (j as f64 / n as f64))
-        .collect();
-    for p in &pts {
-        for q in &pts {
-            let (dp, dq) = (nb.dot(*p - b[0]), nb.dot(*q - b[0]));
-            if dp > 0.0 && dq < 0.0 {
-                let x = *p + (*q - *p) * (dp / (dp - dq));
-                // Barycentric coordinates of x in b by areas.
-                let area = |u: DVec3, v: DVec3, w: DVec3| (v - u).cross(w - u).dot(nb);
-                let total = area(b[0], b[1], b[2]);
-                let l = [area(x, b[1], b[2]) / total, area(b[0], x, b[2]) / total, area(b[0], b[1], x) / total];
-                if l.iter().all(|&c| c >= 1e-6) {
-                    return true;
-                }
-            }
-        }
-    }
-    false
-}
-
-#[test]
-fn triangle_test_agrees_with_sampled_distance() {
-    let mut rng = Rng(0xfeed);
-    let (mut crossing, mut apart) = (0, 0);
-    for case in 0..3000 {
-        let mut tri = || {
-            let c = DVec3::new(rng.range(0.0, 1.0), rng.range(0.0, 1.0), rng.range(0.0, 1.0));
-            [c + rng.unit() * 0.4, c + rng.unit() * 0.4, c + rng.unit() * 0.4]
-        };
-        let (a, b) = (tri(), tri());
-        let v = [a[0], a[1], a[2], b[0], b[1], b[2]];
-        let got = faces_intersect(&v, [0, 1, 2], [3, 4, 5], 1e-12);
-        // Sampling both ways: the true distance is within one sampling step (≤ 0.8/60 of an
-        // edge) of the smaller sampled figure. Decide only the clear cases.
-        let d = sampled_distance(a, b, 60).min(sampled_distance(b, a, 60));
-        if d > 0.03 {
-            assert!(!got, "case {case} (seed 0xfeed): triangles {d:.3} apart reported as meeting");
-            apart += 1;
-        } else if certainly_crossing(a, b, 12) || certainly_crossing(b, a, 12) {
-            assert!(got, "case {case} (seed 0xfeed): crossing triangles not reported");
-            crossing += 1;
-        }
-    }
-    assert!(crossing > 100 && apart > 100, "too few decided cases: {crossing} crossing, {apart} apart");
-}
+// The sort and sweep against a test of every pair, and the triangle test against a sampled
+// distance, on random boxes and triangles: prop_intersect.rs.
 
 #[test]
 fn five_thousand_faces_are_checked() {
