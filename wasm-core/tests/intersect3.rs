@@ -6,10 +6,9 @@
 mod common;
 
 use common::shapes3::{cube, icosphere};
-use common::Rng;
 use glam::DVec3;
 use somigliana_core::cage3::Cage3;
-use somigliana_core::intersect3::{face_intersections, faces_intersect, point_triangle_distance};
+use somigliana_core::intersect3::faces_intersect;
 use somigliana_core::CageError;
 
 /// Positions and faces of several cages as one cage input (indices offset per part).
