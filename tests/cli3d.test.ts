@@ -217,10 +217,16 @@ describe('CLI errors on 3D inputs: non-zero exit and one stderr line naming the 
     expect(out.every(Number.isFinite)).toBe(true);
   });
 
-  it('a memory limit too small for the request, with the estimate', () => {
-    const r = cli('deform', '--mesh', 'small.obj', '--cage', 'bar.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'x.obj', '--memory-limit', '100000');
-    // 60 points × (9·74 + 4·144) numbers × 8 bytes = 596 160 bytes.
-    expectOneLine(r, /the coordinates would need about 0\.6 MB but the memory limit is 0\.1 MB/);
+  it('a memory limit below one point refuses with the estimate; a larger one is met by smaller chunks', () => {
+    const r = cli('deform', '--mesh', 'small.obj', '--cage', 'bar.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'x.obj', '--memory-limit', '9000');
+    // One point: (9·74 + 4·144) numbers × 8 bytes = 9 936 bytes.
+    expectOneLine(r, /the coordinates would need about 9\.9 kB even one point at a time but the memory limit is 9\.0 kB/);
+    // 60 points would need 596 160 bytes at once: 100 000 bytes hold chunks of 10 (one thread).
+    const ok = cli('deform', '--mesh', 'small.obj', '--cage', 'bar.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'lim.obj', '--memory-limit', '100000', '--threads', '1', '--json');
+    expect(ok.code, ok.err).toBe(0);
+    expect(JSON.parse(ok.out)).toMatchObject({ chunkPoints: 10, chunks: 6, chunkBytes: 99360, storedBytes: 596160 });
+    cli('deform', '--mesh', 'small.obj', '--cage', 'bar.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'nolim.obj');
+    expect(read('lim.obj')).toBe(read('nolim.obj'));
   });
 });
 

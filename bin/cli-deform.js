@@ -1,0 +1,337 @@
+// `somigliana deform`: the coordinates are computed in chunks of points, every pose is applied
+// to each chunk and written out, and the chunk is freed, so memory stays bounded by a chunk per
+// thread whatever the number of points; chunks are spread over worker threads. Each point's
+// coordinates and deformation depend on that point alone, so the output does not depend on the
+// chunk size or the number of threads.
+import { existsSync, mkdirSync, statSync } from 'node:fs';
+import { availableParallelism } from 'node:os';
+import { basename, join } from 'node:path';
+import { Worker } from 'node:worker_threads';
+import { UsageError, cageFrom, libraryCage, number, readObj, reorder, size, whole } from './cli-common.js';
+import { chunkEngine } from './cli-engine.js';
+import { BufferedWriter, MeshWriter, positionsIn, scanMesh } from './cli-obj.js';
+import { Progress } from './cli-progress.js';
+import { runHash, poseHash, shardHeader } from './cli-shard.js';
+
+const FLAGS = {
+  '--mesh': 'mesh',
+  '--cage': 'cage',
+  '--deformed-cage': 'deformed',
+  '--out': 'out',
+  '--method': 'method',
+  '--nu': 'nu',
+  '--blend': 'blend',
+  '--bulging': 'bulging',
+  '--sigma': 'sigma',
+  '--precision': 'precision',
+  '--memory-limit': 'memoryLimit',
+  '--threads': 'threads',
+  '--chunk': 'chunk',
+  '--range': 'range',
+};
+const SWITCHES = { '--json': 'json', '--quiet': 'quiet', '--progress': 'progress' };
+
+/** Default points per chunk, and the most bytes of coordinates a chunk holds by default. */
+const CHUNK_POINTS = 1024;
+const CHUNK_BYTES = 32e6;
+
+/** The options of `deform` from its arguments (after the command name). */
+export function parseDeform(argv) {
+  const o = { method: 'somigliana', nu: '0.3', blend: '0', bulging: 'swept-volume', sigma: '0', precision: 'f64', deformed: [] };
+  const seen = new Set();
+  for (let i = 0; i < argv.length; i++) {
+    const a = argv[i];
+    if (Object.hasOwn(SWITCHES, a)) {
+      o[SWITCHES[a]] = true;
+      continue;
+    }
+    const [flag, inline] = a.includes('=') ? [a.slice(0, a.indexOf('=')), a.slice(a.indexOf('=') + 1)] : [a, undefined];
+    const key = Object.hasOwn(FLAGS, flag) ? FLAGS[flag] : undefined;
+    if (!key) throw new UsageError(a.startsWith('-') ? `unknown option '${flag}' (see --help)` : `unexpected argument '${a}' (see --help)`);
+    if (key === 'deformed') {
+      // Several poses: the flag repeated, or several files after it (a shell glob).
+      const values = inline !== undefined ? [inline] : [];
+      while (inline === undefined && i + 1 < argv.length && !argv[i + 1].startsWith('--')) values.push(argv[++i]);
+      if (values.length === 0 || values.some((v) => v === '')) throw new UsageError(`option ${flag} needs a value`);
+      o.deformed.push(...values);
+      continue;
+    }
+    if (seen.has(key)) throw new UsageError(`option ${flag} given twice`);
+    seen.add(key);
+    const value = inline ?? argv[++i];
+    if (value === undefined || (inline === undefined && value.startsWith('--'))) throw new UsageError(`option ${flag} needs a value`);
+    o[key] = value;
+  }
+  for (const [flag, key] of [['--mesh', 'mesh'], ['--cage', 'cage'], ['--out', 'out']]) {
+    if (!o[key]) throw new UsageError(`missing ${flag}`);
+  }
+  if (o.deformed.length === 0) throw new UsageError('missing --deformed-cage');
+  o.nu = number('--nu', o.nu, (x) => x >= 0 && x < 0.5, 'a number in [0, 0.5)');
+  o.blend = number('--blend', o.blend, (x) => x >= 0 && x <= 1, 'a number in [0, 1]');
+  o.sigma = number('--sigma', o.sigma, (x) => x >= 0, 'a number ≥ 0');
+  if (o.memoryLimit !== undefined) o.memoryLimit = number('--memory-limit', o.memoryLimit, (x) => x > 0, 'a positive number of bytes');
+  if (!['somigliana', 'green', 'mvc'].includes(o.method)) throw new UsageError(`--method must be somigliana, green or mvc, got '${o.method}'`);
+  if (!['none', 'solid-angle', 'swept-volume'].includes(o.bulging)) {
+    throw new UsageError(`--bulging must be none, solid-angle or swept-volume, got '${o.bulging}'`);
+  }
+  if (!['f32', 'f64'].includes(o.precision)) throw new UsageError(`--precision must be f32 or f64, got '${o.precision}'`);
+  o.threads = o.threads === undefined ? availableParallelism() : whole('--threads', o.threads, 1);
+  if (o.threads > 256) throw new UsageError(`--threads must be at most 256, got '${o.threads}'`);
+  if (o.chunk !== undefined) o.chunk = whole('--chunk', o.chunk, 1);
+  if (o.range !== undefined) {
+    const m = /^\s*(\d+)\s*:\s*(\d+)\s*$/.exec(o.range);
+    if (!m || !(Number(m[1]) < Number(m[2]))) {
+      throw new UsageError(`--range must be START:END with whole numbers START < END (0-based, END excluded), got '${o.range}'`);
+    }
+    o.range = [Number(m[1]), Number(m[2])];
+  }
+  if (o.quiet && o.progress) throw new UsageError('--quiet and --progress contradict each other; give one');
+  o.outputs = outputPaths(o.out, o.deformed);
+  return o;
+}
+
+/**
+ * The output file of each pose: `--out` as given for one pose; a folder (existing, or ending
+ * in '/') gets `<pose name>.obj`; a pattern has `{name}` (the pose file's name without its
+ * extension) and/or `%d` / `%04d` (the pose's 0-based position on the command line).
+ */
+export function outputPaths(out, poses) {
+  const names = poses.map((p) => basename(p).replace(/\.[^.]*$/, ''));
+  let paths;
+  if (/\{name\}|%(0\d+)?d/.test(out)) {
+    paths = poses.map((_, i) =>
+      out.replace(/\{name\}/g, names[i]).replace(/%(0\d+)?d/g, (_m, w) => String(i).padStart(w ? Number(w) : 0, '0')),
+    );
+  } else if (out.endsWith('/') || (existsSync(out) && statSync(out).isDirectory())) {
+    paths = names.map((n) => join(out, `${n}.obj`));
+  } else if (poses.length > 1) {
+    throw new UsageError(`--out '${out}' names one file but ${poses.length} deformed cages were given; name a folder or a pattern with {name} or %04d`);
+  } else paths = [out];
+  const first = new Map();
+  for (let i = 0; i < paths.length; i++) {
+    if (first.has(paths[i])) {
+      throw new UsageError(`--out '${out}' gives the same file ${paths[i]} for ${poses[first.get(paths[i])]} and ${poses[i]}; use %04d in the pattern`);
+    }
+    first.set(paths[i], i);
+  }
+  return paths;
+}
+
+/** The message of the library's points-outside error, over points `[start, end)` with global indices. */
+function outsideMessage(cage, points, dim, start, end) {
+  let count = 0;
+  const first = [];
+  const BLOCK = 65536;
+  for (let a = start; a < end; a += BLOCK) {
+    const b = Math.min(end, a + BLOCK);
+    const inside = cage.inside(points.subarray(a * dim, b * dim));
+    for (let i = 0; i < inside.length; i++) {
+      if (inside[i]) continue;
+      count++;
+      if (first.length < 10) first.push(a + i);
+    }
+  }
+  if (count === 0) return null;
+  return `${count} of ${end - start} points lie outside or on the cage (first: ${first.join(', ')}${count > first.length ? ', …' : ''}); this method is defined only strictly inside the cage`;
+}
+
+/** Runs `deform`; `lib` is the library, `libUrl` its URL (for the workers). */
+export async function runDeform(o, lib, libUrl, codes) {
+  const module = await lib.compileWasm();
+  await lib.init(module);
+  const mesh = scanMesh(o.mesh, lib.ObjError);
+  const cageObj = readObj(lib, o.cage);
+  const c = cageFrom(lib, cageObj, o.cage);
+  if (mesh.dim === 3 && c.dim === 2) throw new Error(`${o.mesh}: the mesh is 3D (non-zero z) but the cage ${o.cage} is 2D (all z = 0)`);
+  const dim = c.dim;
+  const poses = o.deformed.map((path) => {
+    const d = readObj(lib, path);
+    if (d.positions.length !== cageObj.positions.length) {
+      throw new Error(`${path}: the deformed cage has ${d.positions.length / 3} vertices; the rest cage ${o.cage} has ${cageObj.positions.length / 3}`);
+    }
+    if (dim === 2 && d.dim !== 2) throw new Error(`${path}: a deformed 2D cage must have z = 0 for every vertex`);
+    return reorder(lib.objPositions(d, dim), c.order, dim);
+  });
+  const points = positionsIn(mesh.positions, dim);
+  const n = mesh.count;
+  const [start, end] = o.range ?? [0, n];
+  if (end > n) throw new Error(`--range ${start}:${end} is not within the ${n} points of ${o.mesh}`);
+  const count = end - start;
+  const cage = libraryCage(lib, c, o.cage);
+  try {
+    for (const w of cage.warnings) process.stderr.write(`somigliana: warning: ${o.cage}: ${w}\n`);
+    const params = { nu: o.nu, blend: o.blend, bulging: o.bulging, sigma: o.sigma };
+
+    // Chunk size and thread count within the memory limit (coordinates held at once).
+    const limit = o.memoryLimit ?? 3.5e9;
+    const perPoint = cage.raw.estimateBytes(codes.METHOD_CODE[o.method], 1, o.precision === 'f64' ? 8 : 4);
+    if (perPoint > limit) {
+      throw new Error(`the coordinates would need about ${size(perPoint)} even one point at a time but the memory limit is ${size(limit)}; raise --memory-limit`);
+    }
+    let chunk = o.chunk ?? Math.max(1, Math.min(CHUNK_POINTS, Math.floor(CHUNK_BYTES / perPoint)));
+    const threads = Math.max(1, Math.min(o.threads, Math.floor(limit / perPoint), Math.ceil(count / Math.min(chunk, count))));
+    chunk = Math.max(1, Math.min(chunk, count, Math.floor(limit / threads / perPoint)));
+    const chunks = [];
+    for (let a = start; a < end; a += chunk) chunks.push([a, Math.min(end, a + chunk)]);
+
+    const spec = {
+      dim,
+      cage: { positions: c.positions, faces: c.faces },
+      method: o.method,
+      precision: o.precision,
+      params,
+      poses,
+      memoryLimit: limit / threads,
+    };
+    let writers = [];
+    let meshWriter = null;
+    const progress = new Progress(count, o.quiet ? 'off' : o.progress ? 'on' : 'auto');
+    const totals = { precomputeMs: 0, deformMs: 0, formatMs: 0, pou: 0 };
+    const t0 = performance.now();
+    try {
+      if (o.out.endsWith('/')) mkdirSync(o.out, { recursive: true });
+      writers = o.outputs.map((p) => new BufferedWriter(p));
+      if (o.range) {
+        const run = runHash(dim, c, o.method, o.precision, params);
+        writers.forEach((w, i) => {
+          w.write(shardHeader({ mesh: { file: basename(o.mesh), sha256: mesh.sha256, points: n }, run, pose: { file: basename(o.deformed[i]), sha256: poseHash(poses[i]) }, range: [start, end] }));
+        });
+      } else meshWriter = new MeshWriter(o.mesh, writers);
+      let done = 0;
+      const consume = (r, [a, b]) => {
+        totals.precomputeMs += r.precomputeMs;
+        totals.deformMs += r.deformMs;
+        totals.formatMs += r.formatMs;
+        totals.pou = Math.max(totals.pou, r.pou);
+        if (meshWriter) meshWriter.feed(r.blocks);
+        else r.blocks.forEach((blk, i) => writers[i].write(blk));
+        done += b - a;
+        progress.update(done);
+      };
+      const outside = (e, [a, b]) => {
+        if (e.code !== 'points-outside') return e;
+        // A chunk's message counts its own points: give the whole run's figures instead.
+        const msg = outsideMessage(cage, points, dim, start, end) ?? outsideMessage(cage, points, dim, a, b);
+        return new Error(`CageDeformer.create: ${msg}`);
+      };
+      if (threads === 1) {
+        const engine = chunkEngine(lib, spec, cage);
+        try {
+          for (const ch of chunks) {
+            let r;
+            try {
+              r = engine.run(points.subarray(ch[0] * dim, ch[1] * dim));
+            } catch (e) {
+              throw outside(e, ch);
+            }
+            consume(r, ch);
+          }
+        } finally {
+          engine.dispose();
+        }
+      } else {
+        await inWorkers(threads, chunks, { lib: libUrl, module, spec }, points, dim, consume, outside);
+      }
+      meshWriter?.finish();
+      for (const w of writers) w.close();
+      progress.finish();
+    } catch (e) {
+      progress.abort();
+      meshWriter?.close();
+      for (const w of writers) w.abandon();
+      throw e;
+    }
+    const wallMs = performance.now() - t0;
+    if (o.json) {
+      process.stdout.write(
+        `${JSON.stringify({
+          method: o.method,
+          dim,
+          points: count,
+          meshPoints: n,
+          range: [start, end],
+          cageVertices: cage.vertexCount,
+          cageFaces: cage.faceCount,
+          poses: poses.length,
+          precomputeMs: totals.precomputeMs,
+          deformMs: totals.deformMs,
+          formatMs: totals.formatMs,
+          wallMs,
+          threads,
+          chunkPoints: chunk,
+          chunks: chunks.length,
+          storedBytes: perPoint * count,
+          chunkBytes: perPoint * chunk,
+          partitionOfUnityError: totals.pou,
+          maxRSSBytes: process.resourceUsage().maxRSS * 1024,
+          params,
+          out: o.out,
+          outputs: o.outputs,
+        })}\n`,
+      );
+    }
+  } finally {
+    cage.dispose();
+  }
+}
+
+/**
+ * Spreads `chunks` over `threads` workers, one chunk in flight per worker, and hands the
+ * results to `consume` in chunk order (a chunk that finishes early waits for those before it).
+ */
+function inWorkers(threads, chunks, data, points, dim, consume, outside) {
+  return new Promise((resolve, reject) => {
+    const workers = [];
+    const waiting = new Map();
+    let next = 0;
+    let written = 0;
+    let failed = false;
+    const stop = (e) => {
+      if (failed) return;
+      failed = true;
+      for (const w of workers) w.terminate();
+      reject(e);
+    };
+    const give = (w) => {
+      if (next >= chunks.length) return;
+      const id = next++;
+      const [a, b] = chunks[id];
+      const p = points.slice(a * dim, b * dim);
+      w.postMessage({ id, points: p }, [p.buffer]);
+    };
+    for (let t = 0; t < threads; t++) {
+      const w = new Worker(new URL('./cli-worker.js', import.meta.url), { workerData: data });
+      workers.push(w);
+      w.on('message', (m) => {
+        if (failed) return;
+        if (m.error) {
+          const e = Object.assign(new Error(m.error.message), { code: m.error.code });
+          stop(outside(e, chunks[m.id]));
+          return;
+        }
+        waiting.set(m.id, m);
+        give(w);
+        try {
+          while (waiting.has(written)) {
+            const r = waiting.get(written);
+            waiting.delete(written);
+            consume(r, chunks[written]);
+            written++;
+          }
+        } catch (e) {
+          stop(e);
+          return;
+        }
+        if (written === chunks.length) {
+          failed = true;
+          Promise.all(workers.map((x) => x.terminate())).then(() => resolve(), reject);
+        }
+      });
+      w.on('error', (e) => stop(new Error(`a worker thread failed: ${e.message}`)));
+      w.on('exit', (code) => {
+        if (!failed && code !== 0) stop(new Error(`a worker thread stopped (exit code ${code})`));
+      });
+    }
+    for (const w of workers) give(w);
+  });
+}

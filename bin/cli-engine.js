@@ -1,0 +1,45 @@
+// One chunk of a streamed deformation: the coordinates of a block of points, every requested
+// pose applied to them, the results formatted as OBJ `v` records, and the coordinates freed.
+// The same code runs in the main thread (--threads 1) and in each worker thread.
+import { vertexLines } from './cli-obj.js';
+
+/**
+ * `spec`: { dim, cage: { positions, faces }, method, precision, params, poses, memoryLimit }.
+ * `cage`: an existing library cage for these positions (else one is built).
+ */
+export function chunkEngine(lib, spec, cage = null) {
+  const own = cage === null;
+  const c = cage ?? (spec.dim === 2 ? lib.Cage.polygon(spec.cage.positions) : lib.Cage.mesh(spec.cage.positions, spec.cage.faces));
+  // A pose's coefficients depend on the cage, the method, the storage precision and the
+  // parameters only, so the frames built with the first chunk serve every chunk.
+  let frames = null;
+  return {
+    /** Points flat (`dim` per point) → per pose the `v` lines, and the chunk's figures. */
+    run(points) {
+      const t0 = performance.now();
+      const d = lib.CageDeformer.create(c, points, { method: spec.method, precision: spec.precision, memoryLimit: spec.memoryLimit });
+      try {
+        const t1 = performance.now();
+        frames ??= spec.poses.map((p) => d.frame(p, spec.params));
+        const out = new Float64Array(d.count * spec.dim);
+        let deformMs = 0;
+        const blocks = frames.map((f) => {
+          const t = performance.now();
+          d.deformF64(f, spec.params, out);
+          deformMs += performance.now() - t;
+          return vertexLines(out, spec.dim);
+        });
+        const formatMs = performance.now() - t1 - deformMs;
+        const pou = d.partitionOfUnityError(spec.params.nu);
+        return { blocks, pou, precomputeMs: t1 - t0, deformMs, formatMs };
+      } finally {
+        d.dispose();
+      }
+    },
+    dispose() {
+      for (const f of frames ?? []) f.dispose();
+      frames = null;
+      if (own) c.dispose();
+    },
+  };
+}

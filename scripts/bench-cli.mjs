@@ -1,0 +1,143 @@
+// The command line's part of `npm run bench` (also runnable alone: `node scripts/bench-cli.mjs
+// [--json] [--quick]`): `somigliana deform` on the horse with 1 thread and with every core
+// (speed-up and peak memory), and on 1 000 000 points generated inside the bar's cage (peak
+// memory). The peak memory is the CLI's own figure (`maxRSSBytes` of its --json output: the
+// process's maximum resident set, worker threads included).
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { availableParallelism, tmpdir } from 'node:os';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const TARGET_SPEEDUP = 1.8;
+const TARGET_MILLION_RSS = 300e6;
+
+/** A seeded generator of numbers in [0, 1) (SplitMix32). */
+function rng(seed) {
+  let s = seed >>> 0;
+  return () => {
+    s = (s + 0x9e3779b9) >>> 0;
+    let z = s;
+    z = Math.imul(z ^ (z >>> 16), 0x85ebca6b) >>> 0;
+    z = Math.imul(z ^ (z >>> 13), 0xc2b2ae35) >>> 0;
+    return ((z ^ (z >>> 16)) >>> 0) / 4294967296;
+  };
+}
+
+/**
+ * Writes an OBJ of `count` points drawn uniformly (seed `seed`) inside the cage OBJ `cagePath`:
+ * points of its bounding box kept when the library finds them strictly inside.
+ */
+export function pointsInside(lib, cagePath, count, seed, out) {
+  const obj = lib.parseObj(readFileSync(cagePath, 'utf8'), cagePath);
+  const cage = lib.Cage.mesh(obj.positions, lib.objTriangles(obj));
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < obj.positions.length; i++) {
+    lo[i % 3] = Math.min(lo[i % 3], obj.positions[i]);
+    hi[i % 3] = Math.max(hi[i % 3], obj.positions[i]);
+  }
+  const next = rng(seed);
+  const lines = [`# ${count} points inside ${cagePath.split('/').pop()}, seed ${seed}`];
+  let have = 0;
+  while (have < count) {
+    const batch = new Float64Array(3 * 65536);
+    for (let i = 0; i < batch.length; i++) batch[i] = lo[i % 3] + (hi[i % 3] - lo[i % 3]) * next();
+    const inside = cage.inside(batch);
+    for (let i = 0; i < inside.length && have < count; i++) {
+      if (!inside[i]) continue;
+      lines.push(`v ${batch[3 * i].toPrecision(9)} ${batch[3 * i + 1].toPrecision(9)} ${batch[3 * i + 2].toPrecision(9)}`);
+      have++;
+    }
+  }
+  cage.dispose();
+  writeFileSync(out, `${lines.join('\n')}\n`);
+}
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+
+/** Runs the CLI's `deform` with `args` and returns its --json figures and wall time. */
+function cli(root, args) {
+  const t0 = performance.now();
+  const out = execFileSync(process.execPath, [join(root, 'bin', 'somigliana.js'), 'deform', ...args, '--json', '--quiet'], { encoding: 'utf8', maxBuffer: 1 << 24 });
+  return { ...JSON.parse(out), processMs: performance.now() - t0 };
+}
+
+/** The CLI benchmark; `say` prints a line of the text report. Returns the figures. */
+export async function benchCli({ root, lib, say, quick }) {
+  const results = { cores: availableParallelism() };
+  const dir = mkdtempSync(join(tmpdir(), 'somigliana-bench-cli-'));
+  const mb = (b) => `${(b / 1e6).toFixed(0)} MB`;
+  try {
+    const horse = join(root, '..', 'shared', 'data', 'horse');
+    const all = availableParallelism();
+    if (existsSync(join(horse, 'horse.obj'))) {
+      const base = ['--mesh', join(horse, 'horse.obj'), '--cage', join(horse, 'bounding_meshb.obj'), '--deformed-cage', join(horse, 'deformed_bounding_mesh1b.obj')];
+      const rounds = quick ? 1 : 3;
+      const runs = [];
+      // 1 thread and every core alternate round by round (this shared machine's speed drifts).
+      for (let r = 0; r < rounds; r++) {
+        const one = cli(root, [...base, '--threads', '1', '--out', join(dir, 'h1.obj')]);
+        const many = cli(root, [...base, '--threads', String(all), '--out', join(dir, 'hn.obj')]);
+        runs.push({ one, many });
+      }
+      const same = readFileSync(join(dir, 'h1.obj')).equals(readFileSync(join(dir, 'hn.obj')));
+      const ratios = runs.map((r) => r.one.wallMs / r.many.wallMs);
+      const speedup = median(ratios);
+      results.horse = {
+        points: runs[0].one.points,
+        threads: runs[0].many.threads,
+        rounds,
+        oneThreadMs: Math.min(...runs.map((r) => r.one.wallMs)),
+        allThreadsMs: Math.min(...runs.map((r) => r.many.wallMs)),
+        speedup: { value: speedup, target: TARGET_SPEEDUP, spread: [Math.min(...ratios), Math.max(...ratios)] },
+        maxRSSBytes: { oneThread: Math.max(...runs.map((r) => r.one.maxRSSBytes)), allThreads: Math.max(...runs.map((r) => r.many.maxRSSBytes)) },
+        wholeMatrixBytes: runs[0].one.storedBytes,
+        identicalOutput: same,
+      };
+      const h = results.horse;
+      say(`\nCLI: somigliana deform on the horse (${h.points} points, f64), ${rounds} alternating rounds, ${all} cores`);
+      say(`threads   wall ms   peak memory`);
+      say(`1       ${h.oneThreadMs.toFixed(0).padStart(9)}   ${mb(h.maxRSSBytes.oneThread).padStart(11)}`);
+      say(`${String(h.threads).padEnd(7)} ${h.allThreadsMs.toFixed(0).padStart(9)}   ${mb(h.maxRSSBytes.allThreads).padStart(11)}   (the whole coordinate matrix would be ${mb(h.wholeMatrixBytes)})`);
+      say(
+        `speed-up ${speedup.toFixed(2)} (rounds ${ratios.map((x) => x.toFixed(2)).join(', ')})   target ≥ ${TARGET_SPEEDUP} on 2 cores ${speedup >= TARGET_SPEEDUP ? 'ok' : 'MISSED'}${all !== 2 ? ` (this machine has ${all})` : ''}; outputs identical: ${same ? 'yes' : 'NO'}`,
+      );
+    } else {
+      say('\n(../shared/data/horse not found: the CLI horse case is skipped)');
+    }
+
+    const count = quick ? 100_000 : 1_000_000;
+    const models = join(root, 'public', 'models');
+    const pts = join(dir, 'points.obj');
+    pointsInside(lib, join(models, 'bar.cage.obj'), count, 2026, pts);
+    const m = cli(root, ['--mesh', pts, '--cage', join(models, 'bar.cage.obj'), '--deformed-cage', join(models, 'bar.pose-bend.obj'), '--out', join(dir, 'm.obj')]);
+    results.million = {
+      points: m.points,
+      threads: m.threads,
+      wallMs: m.wallMs,
+      chunkPoints: m.chunkPoints,
+      wholeMatrixBytes: m.storedBytes,
+      maxRSSBytes: { value: m.maxRSSBytes, target: TARGET_MILLION_RSS },
+    };
+    say(`\nCLI: ${m.points} points inside the bar's cage (seeded), bend pose, ${m.threads} threads, chunks of ${m.chunkPoints}`);
+    say(
+      `wall ${(m.wallMs / 1e3).toFixed(1)} s (${((m.points / m.wallMs) * 1e3).toFixed(0)} points/s); peak memory ${mb(m.maxRSSBytes)}   target ≤ ${mb(TARGET_MILLION_RSS)}${quick ? ' (for 1 000 000)' : ''} ${m.maxRSSBytes <= TARGET_MILLION_RSS ? 'ok' : 'MISSED'}   (whole matrix: ${mb(m.storedBytes)})`,
+    );
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+  return results;
+}
+
+if (process.argv[1] === fileURLToPath(import.meta.url)) {
+  const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+  const json = process.argv.includes('--json');
+  const lib = await import(join(root, 'dist', 'src', 'index.js'));
+  await lib.init();
+  const r = await benchCli({ root, lib, say: (s) => !json && process.stdout.write(`${s}\n`), quick: process.argv.includes('--quick') });
+  if (json) process.stdout.write(`${JSON.stringify(r, null, 2)}\n`);
+}
