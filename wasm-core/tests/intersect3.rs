@@ -1,7 +1,7 @@
 //! Self-intersection of 3D cages: crafted crossing, touching and folded cases are rejected with
 //! `self-intersection` naming the faces; disjoint and nested closed parts stay valid; 5 120
 //! faces are checked. (The sort and sweep against a test of every pair, and the triangle test
-//! against a sampled distance, on random input: prop_intersect.rs.)
+//! against a sampled distance, on random input: prop_cage.rs.)
 
 mod common;
 
@@ -112,7 +112,7 @@ fn folded_neighbours_are_rejected_and_flat_neighbours_are_not() {
 }
 
 // The sort and sweep against a test of every pair, and the triangle test against a sampled
-// distance, on random boxes and triangles: prop_intersect.rs.
+// distance, on random boxes and triangles: prop_cage.rs.
 
 #[test]
 fn five_thousand_faces_are_checked() {
