@@ -12,7 +12,7 @@
 //! | Mean value coordinates | 3D | [`coords::mvc3`] | T. Ju, S. Schaefer, J. Warren, *Mean value coordinates for closed triangular meshes*, SIGGRAPH 2005 |
 //!
 //! Data flow: a validated cage ([`cage::AnyCage`] of a [`cage2::Cage2`] or [`cage3::Cage3`])
-//! and interior points give per-point coordinates ([`precompute`] → [`store::Coordinates`],
+//! and interior points give per-point coordinates ([`mod@precompute`] → [`store::Coordinates`],
 //! f32 by default, ν-free layout of [`layout`]); a deformed cage and parameters give one
 //! pose's coefficients ([`deform`] steps 1–6, then [`deform::step7`]), and each deformed
 //! point is a small product of its stored row with those coefficients ([`apply`]).
@@ -25,6 +25,7 @@ pub mod apply;
 pub mod cage;
 pub mod cage2;
 pub mod cage3;
+pub mod cagegen;
 pub mod codes;
 pub mod coords;
 pub mod deform;

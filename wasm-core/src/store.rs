@@ -1,7 +1,7 @@
 //! Stored coordinates of a range of points, and the dispatch that deforms them with one
 //! pose's coefficients through the kernel those were built for ([`crate::apply`]).
 //!
-//! Coordinates are computed in f64 ([`crate::precompute`]) and stored as f32 (the default)
+//! Coordinates are computed in f64 ([`mod@crate::precompute`]) and stored as f32 (the default)
 //! or f64, in the row layout of [`crate::layout`].
 
 use crate::apply::dense::{apply_rows, StoreScalar};

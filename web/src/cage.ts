@@ -67,9 +67,10 @@ export class Cage {
     return this.positions.length / this.dim;
   }
 
-  /** Face count (2D: edges). */
+  /** Face count (2D: the polygon's edges, 2 indices each; 3D: triangles, 3 indices each). */
   get faceCount(): number {
-    return this.faces.length / this.dim;
+    const indicesPerFace = this.dim === 2 ? 2 : 3;
+    return this.faces.length / indicesPerFace;
   }
 
   /** 1 for each point (flat, `dim` per point) strictly inside the cage, else 0. */

@@ -76,8 +76,9 @@ function startJob(cage: Cage, points: ArrayLike<number>, o: PrecomputeOptions, c
 }
 
 /**
- * Per-frame coefficients for one deformed cage; build once with `CageDeformer.frame` and
- * apply to several deformers of the same cage and method (e.g. shards). Call `dispose()`.
+ * The coefficients of one pose of the deformed cage (one animation frame; the Rust core calls
+ * them `PoseCoefficients`); build once with `CageDeformer.frame` and apply to several
+ * deformers of the same cage, method and precision (e.g. shards). Call `dispose()`.
  */
 export class DeformFrame {
   /** @internal */

@@ -7,7 +7,7 @@
 //! - [`lanes`]: the 4-lane f32 vectors both are written with.
 //!
 //! Each point's outputs are summed in f64; the deformed cage's centroid is added back at the
-//! end ([`finish_point`]), which keeps translations exact whatever the storage precision.
+//! end (`finish_point`), which keeps translations exact whatever the storage precision.
 
 pub mod dense;
 pub mod lanes;
