@@ -78,7 +78,7 @@ function startJob(cage: Cage, points: ArrayLike<number>, o: PrecomputeOptions, c
 /**
  * The coefficients of one pose of the deformed cage (one animation frame; the Rust core calls
  * them `PoseCoefficients`); build once with `CageDeformer.frame` and apply to several
- * deformers of the same cage, method and precision (e.g. shards). Call `dispose()`.
+ * deformers of the same cage and method (e.g. shards). Call `dispose()`.
  */
 export class DeformFrame {
   /** @internal */
@@ -192,7 +192,7 @@ export class CageDeformer {
     return this.live('CageDeformer.rowLength').rowLength;
   }
 
-  /** The per-frame coefficients for a deformed cage (flat, rest vertex order). Dispose it. */
+  /** The coefficients of one pose of the deformed cage (flat, rest vertex order), to apply to several deformers. Dispose it. */
   frame(deformedCage: ArrayLike<number>, params: DeformParams = {}): DeformFrame {
     const C = 'CageDeformer.frame';
     const raw = this.live(C);
@@ -233,7 +233,7 @@ export class CageDeformer {
     }
   }
 
-  /** The stored (ν-free) coordinates of point `i` of this shard; layout in the crate's `store` docs. */
+  /** The stored (ν-free) coordinates of point `i` of this shard; layout in the docs of the crate's `layout` module. */
   row(i: number): Float64Array {
     const C = 'CageDeformer.row';
     const raw = this.live(C);

@@ -22,7 +22,10 @@ use crate::layout::{Layout, Precision};
 use crate::method::Method;
 use crate::precompute::{Precompute, PrecomputeOptions};
 use crate::store::Coordinates;
+use std::borrow::Cow;
 use wasm_bindgen::prelude::*;
+
+mod pose2;
 
 fn js_err(e: Error) -> JsError {
     JsError::new(&format!("[{}] {}", e.code(), e))
@@ -196,6 +199,10 @@ impl RawPrecompute {
 pub struct RawFrame {
     coefficients: PoseCoefficients,
     method: Method,
+    /// The pose it was built from, to rebuild the coefficients for coordinates of the other
+    /// storage precision.
+    deformed: Vec<f64>,
+    params: Params,
 }
 
 /// Stored coordinates of a range of points, with the cage they belong to.
@@ -268,34 +275,36 @@ impl RawCoordinates {
         let p = params_of(nu, blend, bulging, sigma).map_err(js_err)?;
         let method = self.coords.layout.method;
         let coefficients = build_coefficients(&self.cage, method, self.coords.precision(), deformed, &p).map_err(js_err)?;
-        Ok(RawFrame { coefficients, method })
+        Ok(RawFrame { coefficients, method, deformed: deformed.to_vec(), params: p })
     }
 
-    fn check_frame(&self, f: &RawFrame) -> Result<(), Error> {
+    /// The frame's coefficients for these coordinates: as built, or rebuilt from its pose when
+    /// these are stored in the other precision (the coefficients fit one kernel).
+    fn coefficients_of<'a>(&self, f: &'a RawFrame) -> Result<Cow<'a, PoseCoefficients>, Error> {
         let (l, pc) = (&self.coords.layout, &f.coefficients);
         if f.method != l.method || pc.dim != l.dim || pc.row_len != l.row_len() {
             return Err(Error::BadArgument { message: "frame was built for other coordinates (method, dimension or cage differ)".into() });
         }
-        if pc.precision != self.coords.precision() {
-            return Err(Error::BadArgument { message: "frame was built for coordinates of the other storage precision".into() });
+        if pc.precision == self.coords.precision() {
+            return Ok(Cow::Borrowed(pc));
         }
-        Ok(())
+        build_coefficients(&self.cage, f.method, self.coords.precision(), &f.deformed, &f.params).map(Cow::Owned)
     }
 
     /// Writes the deformed points of this shard into `out` (`dim` numbers per point).
     pub fn apply(&self, frame: &RawFrame, out: &mut [f32]) -> Result<(), JsError> {
-        self.check_frame(frame).map_err(js_err)?;
+        let pc = self.coefficients_of(frame).map_err(js_err)?;
         check_output(&self.coords, out.len()).map_err(js_err)?;
-        self.coords.apply_f32(&frame.coefficients, out);
+        self.coords.apply_f32(&pc, out);
         Ok(())
     }
 
     /// Same as `apply`, in f64.
     #[wasm_bindgen(js_name = applyF64)]
     pub fn apply_f64(&self, frame: &RawFrame, out: &mut [f64]) -> Result<(), JsError> {
-        self.check_frame(frame).map_err(js_err)?;
+        let pc = self.coefficients_of(frame).map_err(js_err)?;
         check_output(&self.coords, out.len()).map_err(js_err)?;
-        self.coords.apply_f64(&frame.coefficients, out);
+        self.coords.apply_f64(&pc, out);
         Ok(())
     }
 }
