@@ -264,6 +264,7 @@ export async function runDeform(o, lib, libUrl, codes) {
           chunkBytes: perPoint * chunk,
           partitionOfUnityError: totals.pou,
           maxRSSBytes: process.resourceUsage().maxRSS * 1024,
+          cpuMs: (process.cpuUsage().user + process.cpuUsage().system) / 1e3,
           params,
           out: o.out,
           outputs: o.outputs,

@@ -95,14 +95,16 @@ export async function benchCli({ root, lib, say, quick }) {
         allThreadsMs: Math.min(...runs.map((r) => r.many.wallMs)),
         speedup: { value: speedup, target: TARGET_SPEEDUP, spread: [Math.min(...ratios), Math.max(...ratios)] },
         maxRSSBytes: { oneThread: Math.max(...runs.map((r) => r.one.maxRSSBytes)), allThreads: Math.max(...runs.map((r) => r.many.maxRSSBytes)) },
+        cpuMs: { oneThread: Math.min(...runs.map((r) => r.one.cpuMs)), allThreads: Math.min(...runs.map((r) => r.many.cpuMs)) },
         wholeMatrixBytes: runs[0].one.storedBytes,
         identicalOutput: same,
       };
       const h = results.horse;
       say(`\nCLI: somigliana deform on the horse (${h.points} points, f64), ${rounds} alternating rounds, ${all} cores`);
-      say(`threads   wall ms   peak memory`);
-      say(`1       ${h.oneThreadMs.toFixed(0).padStart(9)}   ${mb(h.maxRSSBytes.oneThread).padStart(11)}`);
-      say(`${String(h.threads).padEnd(7)} ${h.allThreadsMs.toFixed(0).padStart(9)}   ${mb(h.maxRSSBytes.allThreads).padStart(11)}   (the whole coordinate matrix would be ${mb(h.wholeMatrixBytes)})`);
+      say(`threads   wall ms   CPU ms   peak memory`);
+      say(`1       ${h.oneThreadMs.toFixed(0).padStart(9)} ${h.cpuMs.oneThread.toFixed(0).padStart(8)}   ${mb(h.maxRSSBytes.oneThread).padStart(11)}`);
+      say(`${String(h.threads).padEnd(7)} ${h.allThreadsMs.toFixed(0).padStart(9)} ${h.cpuMs.allThreads.toFixed(0).padStart(8)}   ${mb(h.maxRSSBytes.allThreads).padStart(11)}   (the whole coordinate matrix would be ${mb(h.wholeMatrixBytes)})`);
+      say(`(CPU: the process's user + system time, all threads; a speed-up below the thread count with the same CPU time means the cores were busy with other work)`);
       say(
         `speed-up ${speedup.toFixed(2)} (rounds ${ratios.map((x) => x.toFixed(2)).join(', ')})   target ≥ ${TARGET_SPEEDUP} on 2 cores ${speedup >= TARGET_SPEEDUP ? 'ok' : 'MISSED'}${all !== 2 ? ` (this machine has ${all})` : ''}; outputs identical: ${same ? 'yes' : 'NO'}`,
       );

@@ -196,4 +196,7 @@ for (const c of cases) {
   cage.dispose();
 }
 
+// ---------------------------------------------------------------- CLI (scripts/bench-cli.mjs)
+results.cli = await (await import('./bench-cli.mjs')).benchCli({ root, lib, say, quick });
+
 if (json) process.stdout.write(`${JSON.stringify(results, null, 2)}\n`);
