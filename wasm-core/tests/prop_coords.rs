@@ -168,6 +168,8 @@ fn cage3() -> impl Strategy<Value = (String, Cage3, bool)> {
 }
 
 const DELTAS3: &[f64] = &[1e-2, 1e-4, 1e-6];
+/// Near edges and vertices (where two or more faces' closed forms nearly cancel).
+const CORNER_DELTAS3: &[f64] = &[1e-2, 1e-4];
 
 /// The worst (partition of unity, reproduction / diameter) errors at `pts` by `errors`.
 fn check3(name: &str, cage: &Cage3, pts: &[(DVec3, f64)], tol_pou: f64, tol_rep: &dyn Fn(f64) -> f64, errors: &dyn Fn(DVec3) -> Vec<(f64, f64)>) -> Result<(), TestCaseError> {
@@ -221,10 +223,11 @@ fn mvc3_reproduction_and_positivity() {
     });
 }
 
-/// Somigliana 3D: Σ T_i = I and Σ T_i v_i + Σ (K n)_k c_d = x, for ν = 0, 0.3, 0.45.
+/// Somigliana 3D: Σ T_i = I and Σ T_i v_i + Σ (K n)_k c_d = x, for ν = 0, 0.3, 0.45, at
+/// random points and near faces, edges and vertices.
 #[test]
 fn somigliana3_partition_of_unity_and_reproduction() {
-    let input = (cage3(), prop::collection::vec(probe3(DELTAS3), 12));
+    let input = (cage3(), prop::collection::vec(probe3_all(DELTAS3, CORNER_DELTAS3), 12));
     check("Somigliana 3D partition of unity and reproduction", 100, input, |((name, cage, _), probes)| {
         let (nv, nf) = (cage.len(), cage.face_count());
         let n0 = cage.normals_of(&cage.verts);

@@ -194,18 +194,36 @@ pub fn octahedron() -> (Vec<DVec3>, Vec<[usize; 3]>) {
 }
 
 /// A test point of a 3D cage, before it is placed: a random point of the bounding box, or a
-/// point at `delta × face size` inside from a random point of a random face.
+/// point at `delta × face size` inside from a random point of a random face, from a random
+/// point of a random edge (along the bisector of its two faces' normals), or from a random
+/// vertex (along the angle-weighted pseudo-normal).
 #[derive(Debug, Clone)]
 pub enum Probe3 {
     Random(f64, f64, f64),
     NearFace { face: prop::sample::Index, s: f64, t: f64, delta: f64 },
+    NearEdge { face: prop::sample::Index, edge: usize, t: f64, delta: f64 },
+    NearVertex { vertex: prop::sample::Index, delta: f64 },
 }
 
-pub fn probe3(deltas: &'static [f64]) -> impl Strategy<Value = Probe3> {
+/// Random and near-face probes.
+pub fn probe3(deltas: &'static [f64]) -> BoxedStrategy<Probe3> {
+    use prop::sample::{select, Index};
     prop_oneof![
         (0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0).prop_map(|(u, v, w)| Probe3::Random(u, v, w)),
-        (any::<prop::sample::Index>(), 0.0f64..1.0, 0.0f64..1.0, prop::sample::select(deltas)).prop_map(|(face, s, t, delta)| Probe3::NearFace { face, s, t, delta }),
+        (any::<Index>(), 0.0f64..1.0, 0.0f64..1.0, select(deltas)).prop_map(|(face, s, t, delta)| Probe3::NearFace { face, s, t, delta }),
     ]
+    .boxed()
+}
+
+/// Random and near-face probes at `face` distances, near-edge and near-vertex ones at `corner`.
+pub fn probe3_all(face: &'static [f64], corner: &'static [f64]) -> BoxedStrategy<Probe3> {
+    use prop::sample::{select, Index};
+    prop_oneof![
+        2 => probe3(face),
+        1 => (any::<Index>(), 0usize..3, 0.05f64..0.95, select(corner)).prop_map(|(face, edge, t, delta)| Probe3::NearEdge { face, edge, t, delta }),
+        1 => (any::<Index>(), select(corner)).prop_map(|(vertex, delta)| Probe3::NearVertex { vertex, delta }),
+    ]
+    .boxed()
 }
 
 /// Longest edge of face k.
@@ -232,6 +250,27 @@ pub fn place3(cage: &Cage3, probes: &[Probe3]) -> Vec<(DVec3, f64)> {
                 let s = s.sqrt();
                 let y = a * (1.0 - s) + b * (s * (1.0 - t)) + c * (s * t);
                 (y - normals[k] * (delta * face_size(cage, k)), *delta)
+            }
+            Probe3::NearEdge { face, edge, t, delta } => {
+                let k = face.index(cage.face_count());
+                let (i, j) = (cage.faces[k][*edge], cage.faces[k][(*edge + 1) % 3]);
+                let g = cage.faces.iter().enumerate().position(|(g, f)| g != k && f.contains(&i) && f.contains(&j)).unwrap_or(k);
+                let y = cage.verts[i] * (1.0 - t) + cage.verts[j] * *t;
+                let dir = -(normals[k] + normals[g]).normalize_or(normals[k]);
+                (y + dir * (delta * face_size(cage, k).max(face_size(cage, g))), *delta)
+            }
+            Probe3::NearVertex { vertex, delta } => {
+                let vi = vertex.index(cage.len());
+                let (mut pn, mut size) = (DVec3::ZERO, 0.0f64);
+                for (k, f) in cage.faces.iter().enumerate() {
+                    if let Some(p) = f.iter().position(|&q| q == vi) {
+                        let a = cage.verts[f[(p + 1) % 3]] - cage.verts[vi];
+                        let b = cage.verts[f[(p + 2) % 3]] - cage.verts[vi];
+                        pn += normals[k] * a.angle_between(b);
+                        size = size.max(face_size(cage, k));
+                    }
+                }
+                (cage.verts[vi] - pn.normalize() * (delta * size), *delta)
             }
         })
         .filter(|(p, _)| cage.contains(*p))
