@@ -2,12 +2,13 @@
 // - random meshes written as OBJ (every index form, negative indices, comments, records the
 //   reader keeps verbatim) read back to the same positions, polygons and polylines;
 // - writeObj puts moved vertices back (12 significant digits) and keeps every other line;
+// - objTriangles fans every polygon, keeping its first vertex, order and orientation;
 // - no text, arbitrary or OBJ-like, makes parseObj hang or throw anything but an ObjError
 //   (code 'bad-obj') that names the file and a line of it.
 import fc from 'fast-check';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { parseObj, writeObj } from '../web/src/index.ts';
+import { objTriangles, parseObj, writeObj } from '../web/src/index.ts';
 import { BoundedModule, params, seeded } from './prop-support.ts';
 import type { Outcome } from './prop-support.ts';
 
@@ -93,6 +94,22 @@ describe('OBJ round trip (fast-check)', () => {
           expect(() => writeObj(d, moved.slice(1))).toThrow(new RegExp(`${moved.length - 1} numbers given for ${m.positions.length} vertices`));
         },
       ),
+      params(200),
+    );
+  });
+});
+
+describe('OBJ polygons as triangles (fast-check)', () => {
+  it('objTriangles fans each polygon a b c d … into a b c, a c d, …, in file order', () => {
+    fc.assert(
+      fc.property(mesh, (m) => {
+        const t = objTriangles(parseObj(writeRandomObj(m, [{ negative: false, suffix: '' }], [], false), 'fan.obj'));
+        const want: number[] = [];
+        for (const f of m.faces) for (let k = 1; k + 1 < f.length; k++) want.push(f[0], f[k], f[k + 1]);
+        expect(t).toBeInstanceOf(Uint32Array);
+        expect(Array.from(t)).toEqual(want);
+        expect(t.length).toBe(3 * m.faces.reduce((n, f) => n + f.length - 2, 0));
+      }),
       params(200),
     );
   });
