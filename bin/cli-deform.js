@@ -188,6 +188,15 @@ export async function runDeform(o, lib, libUrl, codes) {
     const progress = new Progress(count, o.quiet ? 'off' : o.progress ? 'on' : 'auto');
     const totals = { precomputeMs: 0, deformMs: 0, formatMs: 0, pou: 0 };
     const t0 = performance.now();
+    // Interrupted: remove the partial outputs (the temporary files) before leaving.
+    const onSignal = (signal) => {
+      progress.abort();
+      meshWriter?.close();
+      for (const w of writers) w.abandon();
+      process.exit(signal === 'SIGINT' ? 130 : 143);
+    };
+    process.once('SIGINT', onSignal);
+    process.once('SIGTERM', onSignal);
     try {
       if (o.out.endsWith('/')) mkdirSync(o.out, { recursive: true });
       writers = o.outputs.map((p) => new BufferedWriter(p));
@@ -225,6 +234,8 @@ export async function runDeform(o, lib, libUrl, codes) {
               throw outside(e, ch);
             }
             consume(r, ch);
+            // Let signals through between chunks.
+            await new Promise((go) => setImmediate(go));
           }
         } finally {
           engine.dispose();
@@ -240,6 +251,9 @@ export async function runDeform(o, lib, libUrl, codes) {
       meshWriter?.close();
       for (const w of writers) w.abandon();
       throw e;
+    } finally {
+      process.off('SIGINT', onSignal);
+      process.off('SIGTERM', onSignal);
     }
     const wallMs = performance.now() - t0;
     if (o.json) {
