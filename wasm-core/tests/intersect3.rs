@@ -122,8 +122,8 @@ fn five_thousand_faces_are_checked() {
     let (mut pos, idx) = merged(&[ico]);
     assert!(Cage3::new(&pos, &idx).is_ok());
     // Vertex 0 pulled through the sphere to its antipode's far side.
-    for k in 0..3 {
-        pos[k] *= -1.2;
+    for x in pos.iter_mut().take(3) {
+        *x *= -1.2;
     }
     let (pairs, _) = intersecting(&pos, &idx);
     assert!(!pairs.is_empty());
