@@ -6,6 +6,7 @@
 //   prints the seed and the counterexample's path on failure, and `seeded` adds the
 //   seed to every assertion message.
 // - FC_RUNS=<n> replaces every property's run count.
+// - PROP_HANG_MS=<ms> replaces the hang bound of a bounded call (20 s).
 import fc from 'fast-check';
 import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
