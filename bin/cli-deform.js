@@ -31,9 +31,10 @@ const FLAGS = {
 };
 const SWITCHES = { '--json': 'json', '--quiet': 'quiet', '--progress': 'progress' };
 
-/** Default points per chunk, and the most bytes of coordinates a chunk holds by default. */
+/** Default points per chunk; the most bytes of coordinates, and of output lines over all poses, a chunk holds by default. */
 const CHUNK_POINTS = 1024;
 const CHUNK_BYTES = 32e6;
+const CHUNK_LINES = 1 << 18;
 
 /** The options of `deform` from its arguments (after the command name). */
 export function parseDeform(argv) {
@@ -168,7 +169,8 @@ export async function runDeform(o, lib, libUrl, codes) {
     if (perPoint > limit) {
       throw new Error(`the coordinates would need about ${size(perPoint)} even one point at a time but the memory limit is ${size(limit)}; raise --memory-limit`);
     }
-    let chunk = o.chunk ?? Math.max(1, Math.min(CHUNK_POINTS, Math.floor(CHUNK_BYTES / perPoint)));
+    // By default a chunk also holds at most CHUNK_LINES output lines over all its poses.
+    let chunk = o.chunk ?? Math.max(1, Math.min(CHUNK_POINTS, Math.floor(CHUNK_BYTES / perPoint), Math.floor(CHUNK_LINES / poses.length)));
     const threads = Math.max(1, Math.min(o.threads, Math.floor(limit / perPoint), Math.ceil(count / Math.min(chunk, count))));
     chunk = Math.max(1, Math.min(chunk, count, Math.floor(limit / threads / perPoint)));
     const chunks = [];
@@ -183,7 +185,7 @@ export async function runDeform(o, lib, libUrl, codes) {
       poses,
       memoryLimit: limit / threads,
     };
-    let writers = [];
+    const writers = [];
     let meshWriter = null;
     const progress = new Progress(count, o.quiet ? 'off' : o.progress ? 'on' : 'auto');
     const totals = { precomputeMs: 0, deformMs: 0, formatMs: 0, pou: 0 };
@@ -199,7 +201,7 @@ export async function runDeform(o, lib, libUrl, codes) {
     process.once('SIGTERM', onSignal);
     try {
       if (o.out.endsWith('/')) mkdirSync(o.out, { recursive: true });
-      writers = o.outputs.map((p) => new BufferedWriter(p));
+      for (const p of o.outputs) writers.push(new BufferedWriter(p));
       if (o.range) {
         const run = runHash(dim, c, o.method, o.precision, params);
         writers.forEach((w, i) => {
@@ -217,11 +219,11 @@ export async function runDeform(o, lib, libUrl, codes) {
         done += b - a;
         progress.update(done);
       };
-      const outside = (e, [a, b]) => {
+      const outside = (e) => {
         if (e.code !== 'points-outside') return e;
         // A chunk's message counts its own points: give the whole run's figures instead.
-        const msg = outsideMessage(cage, points, dim, start, end) ?? outsideMessage(cage, points, dim, a, b);
-        return new Error(`CageDeformer.create: ${msg}`);
+        const msg = outsideMessage(cage, points, dim, start, end);
+        return msg === null ? e : new Error(`CageDeformer.create: ${msg}`);
       };
       if (threads === 1) {
         const engine = chunkEngine(lib, spec, cage);
@@ -231,7 +233,7 @@ export async function runDeform(o, lib, libUrl, codes) {
             try {
               r = engine.run(points.subarray(ch[0] * dim, ch[1] * dim));
             } catch (e) {
-              throw outside(e, ch);
+              throw outside(e);
             }
             consume(r, ch);
             // Let signals through between chunks.
@@ -321,7 +323,7 @@ function inWorkers(threads, chunks, data, points, dim, consume, outside) {
         if (failed) return;
         if (m.error) {
           const e = Object.assign(new Error(m.error.message), { code: m.error.code });
-          stop(outside(e, chunks[m.id]));
+          stop(outside(e));
           return;
         }
         waiting.set(m.id, m);
