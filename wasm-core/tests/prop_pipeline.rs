@@ -398,11 +398,10 @@ fn collapsed_poses_give_finite_points_3d() {
     });
 }
 
-/// Known bug, so not run by default (`cargo test -- --ignored` runs it): with swept-volume
-/// bulging and σ > 0, a 2D pose whose vertices collapse (e.g. a triangle dragged to one point,
-/// or the square 0,0 2,0 2,2 0,2 posed as 0,0 0,2 0,0 0,2) gives NaN points and no error.
+/// With swept-volume bulging and σ > 0, a 2D pose whose vertices collapse (e.g. a triangle
+/// dragged to one point, or the square 0,0 2,0 2,2 0,2 posed as 0,0 0,2 0,0 0,2) gives finite
+/// points (it gave NaN when the registered area was 0).
 #[test]
-#[ignore = "known bug: 2D swept-volume bulging gives NaN points for collapsed poses"]
 fn collapsed_poses_give_finite_points_2d() {
     let input = (cage2(), prop::collection::vec(probe2(&[1e-2]), 12), prop::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>()), 1..3));
     check("2D collapsed poses give finite points", 600, input, |((name, cage), probes, pairs)| {
@@ -425,12 +424,10 @@ fn collapsed_poses_give_finite_points_2d() {
     });
 }
 
-/// Known bug, so not run by default (`cargo test -- --ignored` runs it): with swept-volume
-/// bulging and σ > 0, a pose that collapses the whole cage to one point (the similarity fit's
-/// scale is 0, so is the registered area or volume the swept ones are divided by) gives NaN
-/// points and no error, in 2D and 3D.
+/// With swept-volume bulging and σ > 0, a pose that collapses the whole cage to one point
+/// (the similarity fit's scale is 0, so is the registered area or volume the swept ones are
+/// divided by) gives finite points, in 2D and 3D (it gave NaN before the guard).
 #[test]
-#[ignore = "known bug: swept-volume bulging gives NaN points when the whole cage collapses to a point"]
 fn fully_collapsed_poses_give_finite_points() {
     let input = (cage3(), cage2(), samples3(8), prop::collection::vec(probe2(&[1e-2]), 8), (-5.0f64..5.0, -5.0f64..5.0, -5.0f64..5.0));
     check("fully collapsed poses give finite points", 20, input, |((n3, c3), (n2, c2), samples, probes, (x, y, z))| {

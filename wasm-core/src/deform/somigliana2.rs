@@ -95,7 +95,8 @@ pub fn pose2(cage: &Cage2, def: &[DVec2], p: &Params) -> Pose2 {
                 .map(|k| {
                     let (a, b) = cage.edge(k);
                     let swept = 0.5 * twice_signed_area(&[def[a], def[b], registered[b], registered[a]]);
-                    lambda[k] * (p.sigma * p.sigma * swept / area_reg).exp()
+                    // A cage collapsed to a point (s = 0): no registered area, factor 1.
+                    if area_reg > 0.0 { lambda[k] * (p.sigma * p.sigma * swept / area_reg).exp() } else { lambda[k] }
                 })
                 .collect()
         }

@@ -195,7 +195,9 @@ pub fn pose3(cage: &Cage3, def: &[DVec3], p: &Params) -> Pose3 {
                         [reg[f[0]], reg[f[1]], reg[f[2]]],
                         [def[f[0]] - c, def[f[1]] - c, def[f[2]] - c],
                     );
-                    lambda[k] * (p.sigma * p.sigma * sw / vol_reg).exp()
+                    // A cage collapsed to a point (s = 0) has no registered volume to compare
+                    // against, and nothing left to bulge: the factor is 1 there, not 0/0.
+                    if vol_reg > 0.0 { lambda[k] * (p.sigma * p.sigma * sw / vol_reg).exp() } else { lambda[k] }
                 })
                 .collect()
         }
