@@ -8,7 +8,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use glam::{DMat3, DQuat, DVec3};
+use glam::{DMat3, DVec3};
 use somigliana_core::coords::somigliana3::{
     face_kn, recombine, somigliana3_point, FACE_STRIDE, VERTEX_STRIDE,
 };
@@ -399,55 +399,9 @@ fn cage_points(c: &Cage, rng: &mut Rng, per_kind: usize) -> Vec<(String, DVec3)>
     pts
 }
 
-fn check_cage(c: &Cage, seed: u64, per_kind: usize, tol: f64) {
-    let mut rng = Rng(seed);
-    let diam = c.diameter();
-    let mut worst: HashMap<String, (f64, f64, f64)> = HashMap::new();
-    for (label, x) in cage_points(c, &mut rng, per_kind) {
-        let wn = c.winding(x);
-        assert!((wn - 1.0).abs() < 1e-9, "{}: test point {label} {x:?} is not inside (winding {wn})", c.name);
-        let dist = c.distance(x);
-        let co = closed(c, x);
-        for nu in [0.0, 0.3, 0.45] {
-            let (pou, rep) = pou_and_reproduction(c, x, &co, nu, diam);
-            assert!(
-                pou <= tol && rep <= tol,
-                "{} (seed {seed:#x}), point {label} {x:?} at distance {dist:.3e}, nu {nu}: \
-                 |sum T - I| = {pou:.3e}, reproduction error / diameter = {rep:.3e}",
-                c.name
-            );
-            let kind = label.split(" (").next().unwrap().to_string();
-            let e = worst.entry(kind).or_insert((0.0, 0.0, f64::MAX));
-            *e = (e.0.max(pou), e.1.max(rep), e.2.min(dist));
-        }
-    }
-    let mut keys: Vec<_> = worst.keys().cloned().collect();
-    keys.sort();
-    for k in keys {
-        let (p, r, d) = worst[&k];
-        println!("{}: {k:40} worst PoU {p:.2e}, reproduction {r:.2e} (min distance {d:.2e})", c.name);
-    }
-}
-
-#[test]
-fn b_cube_partition_of_unity_and_reproduction_seed_0xc0be() {
-    check_cage(&cube(), 0xC0BE, 40, 1e-9);
-}
-
-#[test]
-fn b_icosphere_partition_of_unity_and_reproduction_seed_0x1c05() {
-    check_cage(&icosphere(), 0x1C05, 30, 1e-9);
-}
-
-#[test]
-fn b_stepped_block_partition_of_unity_and_reproduction_seed_0x57e9() {
-    check_cage(&stepped_block(), 0x57E9, 30, 1e-9);
-}
-
-#[test]
-fn b_ring_partition_of_unity_and_reproduction_seed_0x0412() {
-    check_cage(&ring(), 0x0412, 20, 1e-9);
-}
+// Partition of unity and reproduction at random interior points, near faces, edges and
+// vertices of the cube, icosphere, L-block and torus cages: prop_coords.rs
+// (somigliana3_partition_of_unity_and_reproduction, on proptest).
 
 /// Interior points of the stepped block on planes of faces (h = 0 for those faces) and on
 /// the line carrying a cage edge (the vertical edge of the top cube, extended down into
@@ -482,7 +436,7 @@ fn b_stepped_block_points_on_face_planes_and_edge_lines() {
 #[test]
 fn b_cage_outputs_match_quadrature_seed_0x9a() {
     let mut rng = Rng(0x9A);
-    for c in [cube(), stepped_block()] {
+    for c in [cube(), stepped_block(), icosphere(), ring()] {
         for (label, x) in cage_points(&c, &mut rng, 1) {
             let (ev, ef) = rel_err(&closed(&c, x), &quad(&c, x, 1e-12));
             assert!(ev < 1e-9 && ef < 1e-9, "{} seed 0x9a, {label}: {ev:.2e} {ef:.2e}", c.name);
@@ -506,42 +460,8 @@ fn b_outputs_are_overwritten() {
 // ---------------------------------------------------------------------------------------
 // (c) Similarity covariance.
 
-#[test]
-fn c_similarity_covariance_seed_0x5eed() {
-    let mut rng = Rng(0x5EED);
-    let c = icosphere();
-    for trial in 0..6 {
-        let axis = rng.unit();
-        let rot = DQuat::from_axis_angle(axis, rng.range(0.0, 2.0 * PI));
-        let r = DMat3::from_quat(rot);
-        let s = [0.01, 0.37, 1.0, 2.5, 40.0, 1e3][trial];
-        let t = DVec3::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
-        let map = |p: DVec3| r * p * s + t;
-        let c2 = Cage { name: "mapped", v: c.v.iter().map(|p| map(*p)).collect(), f: c.f.clone() };
-        let x = rng.unit() * rng.range(0.0, 0.9);
-        let a = closed(&c, x);
-        let b = closed(&c2, map(x));
-        let scale_v = max_abs(&a.v);
-        let scale_f = max_abs(&a.f);
-        for i in 0..c.v.len() {
-            let o = &a.v[9 * i..9 * i + 9];
-            let q = DMat3::from_cols_array(&[o[0], o[3], o[4], o[3], o[1], o[5], o[4], o[5], o[2]]);
-            let qr = r * q * r.transpose();
-            let wr = r * DVec3::new(o[6], o[7], o[8]);
-            let expect = [qr.x_axis.x, qr.y_axis.y, qr.z_axis.z, qr.y_axis.x, qr.z_axis.x, qr.z_axis.y, wr.x, wr.y, wr.z];
-            let got = &b.v[9 * i..9 * i + 9];
-            let err = max_diff(&expect, got) / scale_v;
-            assert!(err < 1e-11, "trial {trial} (seed 0x5eed), scale {s}, vertex {i}: {err:.2e}");
-        }
-        for k in 0..c.f.len() {
-            let o = &a.f[4 * k..4 * k + 4];
-            let gr = r * DVec3::new(o[1], o[2], o[3]) * s;
-            let expect = [o[0] * s, gr.x, gr.y, gr.z];
-            let err = max_diff(&expect, &b.f[4 * k..4 * k + 4]) / (scale_f * s);
-            assert!(err < 1e-11, "trial {trial} (seed 0x5eed), scale {s}, face {k}: {err:.2e}");
-        }
-    }
-}
+// Similarity covariance of the stored numbers: prop_coords.rs
+// (somigliana3_coordinates_are_similarity_covariant, on proptest).
 
 // ---------------------------------------------------------------------------------------
 // (d) Recombined Kelvin coordinates against quadrature of the pointwise kernels.
