@@ -5,7 +5,7 @@
 // chunk size or the number of threads.
 import { existsSync, mkdirSync, statSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
-import { basename, join } from 'node:path';
+import { basename, dirname, join } from 'node:path';
 import { Worker } from 'node:worker_threads';
 import { UsageError, cageFrom, libraryCage, number, readObj, reorder, size, whole } from './cli-common.js';
 import { chunkEngine } from './cli-engine.js';
@@ -200,7 +200,10 @@ export async function runDeform(o, lib, libUrl, codes) {
     process.once('SIGINT', onSignal);
     process.once('SIGTERM', onSignal);
     try {
-      if (o.out.endsWith('/')) mkdirSync(o.out, { recursive: true });
+      // A folder or a pattern's folders are made when missing (a single file's folder is not).
+      if (o.out.endsWith('/') || o.outputs.length > 1 || o.outputs[0] !== o.out) {
+        for (const p of o.outputs) mkdirSync(dirname(p), { recursive: true });
+      }
       for (const p of o.outputs) writers.push(new BufferedWriter(p));
       if (o.range) {
         const run = runHash(dim, c, o.method, o.precision, params);

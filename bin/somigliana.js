@@ -22,7 +22,7 @@ method somigliana, nu 0.3, blend 0, bulging swept-volume, sigma 0, precision f64
   Several deformed cages (the flag repeated, or several files after it) share one precompute;
   --out then names a folder (existing, or ending in '/': FOLDER/<pose name>.obj) or a pattern
   with {name} (the pose file's name without extension) or %d / %04d (its 0-based position),
-  e.g. out_{name}.obj or frames/frame_%04d.obj.
+  e.g. out_{name}.obj or frames/frame_%04d.obj; missing folders are made.
   The coordinates are computed in chunks of points (--chunk, default 1024 or fewer for large
   cages) spread over --threads worker threads (default: the number of cores); memory stays
   bounded by a chunk per thread and the output does not depend on either. --memory-limit

@@ -149,10 +149,11 @@ describe('several deformed cages share one precompute', () => {
     expect(JSON.parse(a.out).poses).toBe(3);
     POSES.forEach((p, i) => expect(read(`multi_${p.replace(/\.obj$/, '')}.obj`).equals(separate[i]), p).toBe(true));
     // The flag repeated, numbered frames.
-    const b = cli(...base, '--deformed-cage', POSES[2], '--deformed-cage', POSES[0], '--out', 'frame_%04d.obj', '--threads', '1');
+    const b = cli(...base, '--deformed-cage', POSES[2], '--deformed-cage', POSES[0], '--out', 'frames/frame_%04d.obj', '--threads', '1');
     expect(b.code, b.err).toBe(0);
-    expect(read('frame_0000.obj').equals(separate[2])).toBe(true);
-    expect(read('frame_0001.obj').equals(separate[0])).toBe(true);
+    expect(readdirSync(join(dir, 'frames')).sort()).toEqual(['frame_0000.obj', 'frame_0001.obj']);
+    expect(read('frames/frame_0000.obj').equals(separate[2])).toBe(true);
+    expect(read('frames/frame_0001.obj').equals(separate[0])).toBe(true);
     // A folder, created when --out ends with '/'.
     const c = cli(...base, '--deformed-cage', ...POSES, '--out', 'posed/');
     expect(c.code, c.err).toBe(0);
