@@ -16,6 +16,7 @@ export { SomiglianaError, CageError } from './errors.js';
 export { Cage } from './cage.js';
 export { CageDeformer, DeformFrame, DEFAULT_PARAMS } from './deformer.js';
 export type { Method, Bulging, DeformParams, PrecomputeOptions } from './deformer.js';
+export { pose2D, type Pose2D } from './pose2.js';
 export {
   SomiglianaDeformer2D,
   SomiglianaDeformer3D,
