@@ -320,7 +320,11 @@ describe('3D points and parameters', () => {
     const f = g.frame(CUBE);
     expectError(() => s.deform(f), SomiglianaError, 'bad-argument', /frame was built for other coordinates/);
     f.dispose();
-    expect(() => s.deform(f)).toThrow(/DeformFrame was disposed/);
+    expectError(() => s.deform(f), SomiglianaError, 'disposed', /DeformFrame was disposed/);
+    s.free();
+    expectError(() => s.deform(CUBE), SomiglianaError, 'disposed', /this CageDeformer was disposed/);
+    cube.free();
+    expectError(() => CageDeformer.create(cube, [1, 1, 1]), SomiglianaError, 'disposed', /this Cage was disposed/);
   });
 });
 

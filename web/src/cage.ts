@@ -1,5 +1,5 @@
 import { RawCage } from '../pkg/somigliana_core.js';
-import { CageError, guard } from './errors.js';
+import { CageError, SomiglianaError, guard } from './errors.js';
 import { assertReady } from './wasm.js';
 
 /**
@@ -81,7 +81,7 @@ export class Cage {
 
   /** @internal */
   live(component: string): RawCage {
-    if (!this.raw) throw new Error(`${component}: this Cage was disposed`);
+    if (!this.raw) throw new SomiglianaError('disposed', `${component}: this Cage was disposed`);
     return this.raw;
   }
 

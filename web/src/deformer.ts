@@ -171,7 +171,7 @@ export class CageDeformer {
   }
 
   private live(component: string): RawCoordinates {
-    if (!this.raw) throw new Error(`${component}: this CageDeformer was disposed`);
+    if (!this.raw) throw new SomiglianaError('disposed', `${component}: this CageDeformer was disposed`);
     return this.raw;
   }
 
@@ -221,7 +221,7 @@ export class CageDeformer {
 
   private withFrame(cage: ArrayLike<number> | DeformFrame, params: DeformParams, f: (frame: RawFrame) => void): void {
     if (cage instanceof DeformFrame) {
-      if (!cage.raw) throw new Error('CageDeformer.deform: the DeformFrame was disposed');
+      if (!cage.raw) throw new SomiglianaError('disposed', 'CageDeformer.deform: the DeformFrame was disposed');
       f(cage.raw);
       return;
     }

@@ -191,7 +191,7 @@ export class DeformerPool {
    */
   deform(deformedCage: ArrayLike<number>, params: DeformParams = {}, out?: Float32Array): Promise<Float32Array> {
     const C = 'DeformerPool.deform';
-    if (this.shards.length === 0) return Promise.reject(new Error(`${C}: this DeformerPool was disposed`));
+    if (this.shards.length === 0) return Promise.reject(new SomiglianaError('disposed', `${C}: this DeformerPool was disposed`));
     const result = out ?? new Float32Array(3 * this.count);
     if (result.length !== 3 * this.count) {
       return Promise.reject(new SomiglianaError('bad-argument', `${C}: out has ${result.length} numbers, expected ${3 * this.count}`));
@@ -235,7 +235,7 @@ export class DeformerPool {
     // Terminating a worker releases its wasm instance with everything in it.
     for (const s of this.shards) s.worker.terminate();
     this.shards = [];
-    this.failAll(new Error('DeformerPool.deform: the pool was disposed'));
+    this.failAll(new SomiglianaError('disposed', 'DeformerPool.deform: the pool was disposed'));
   }
 
   [Symbol.dispose](): void {

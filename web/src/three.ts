@@ -25,6 +25,7 @@ import {
 import { mergeVertices } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import type { CageDeformer, DeformParams } from './deformer.js';
 import type { CageArrays } from './pool.js';
+import { SomiglianaError } from './errors.js';
 
 /**
  * Deforms a geometry's `position` attribute in place (the attribute keeps its buffer; only it
@@ -41,7 +42,7 @@ export class CageMeshDeformer {
 
   constructor(geometry: BufferGeometry) {
     let g = geometry;
-    if (!g.getAttribute('position')) throw new Error('CageMeshDeformer: the geometry has no position attribute');
+    if (!g.getAttribute('position')) throw new SomiglianaError('bad-argument', 'CageMeshDeformer: the geometry has no position attribute');
     if (!g.index) {
       const bare = new BufferGeometry();
       bare.setAttribute('position', g.getAttribute('position').clone());
@@ -69,7 +70,7 @@ export class CageMeshDeformer {
   apply(positions: ArrayLike<number>): void {
     const attr = this.geometry.getAttribute('position') as BufferAttribute;
     if (positions.length !== attr.count * 3) {
-      throw new Error(`CageMeshDeformer.apply: ${positions.length} numbers for ${attr.count} vertices`);
+      throw new SomiglianaError('bad-argument', `CageMeshDeformer.apply: ${positions.length} numbers for ${attr.count} vertices`);
     }
     (attr.array as Float32Array).set(positions);
     attr.needsUpdate = true;

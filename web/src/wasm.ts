@@ -66,5 +66,5 @@ export function initSync(source: BufferSource | WebAssembly.Module): void {
 
 /** Throws a clear error when the core is used before `init()`. */
 export function assertReady(component: string): void {
-  if (!ready) throw new Error(`${component}: the wasm core is not loaded; call \`await init()\` first`);
+  if (!ready) throw new SomiglianaError('not-initialized', `${component}: the wasm core is not loaded; call \`await init()\` first`);
 }
