@@ -1,5 +1,6 @@
 // The toolbar and the side panel: mode buttons, preset and content, the coordinate to show and
-// the overlays, the deformation parameters, reset and export; the cage's validation report.
+// the overlays, the deformation parameters, undo/redo, the share link, reset and export, the
+// intro and the panel tabs of a narrow screen; the cage's validation report.
 import type { Content } from './scene.ts';
 import { readDeformControls } from '../common/page.ts';
 import { measureAccuracy, updateHeat } from './coords.ts';
@@ -7,6 +8,8 @@ import { exportPng, exportSvg } from './export.ts';
 import { PRESETS, twiceArea } from './geometry.ts';
 import { showError, ui } from './page.ts';
 import { setStep } from './steps.ts';
+import { markIntroSeen, TeachError, urlFor } from './state.ts';
+import type { Method } from '../../src/index.ts';
 import type { Teach } from './teach.ts';
 
 /** Shows whether the cage is valid, and if not, the library's error and the edges at fault. */
@@ -40,7 +43,16 @@ export function fillPickOptions(app: Teach): void {
 
 /** Uses the user's picture (at most 1024 px on a side) as the content. */
 async function loadImage(app: Teach, file: File): Promise<void> {
-  const bitmap = await createImageBitmap(file);
+  let bitmap: ImageBitmap;
+  try {
+    bitmap = await createImageBitmap(file);
+  } catch {
+    const type = file.type ? ` (${file.type})` : '';
+    throw new TeachError(
+      'not-an-image',
+      `teach: “${file.name}”${type} is not a picture this browser can read; choose a PNG, JPEG, GIF, WebP or BMP file. The current picture stays.`,
+    );
+  }
   const k = Math.min(1, 1024 / Math.max(bitmap.width, bitmap.height));
   const c = document.createElement('canvas');
   c.width = Math.max(1, Math.round(bitmap.width * k));
@@ -63,12 +75,15 @@ export function bindControls(app: Teach): void {
   ui.preset.addEventListener('change', () => {
     app.drawing = [];
     app.mode = 'deform';
+    app.preset = ui.preset.value;
     app.setRest(PRESETS[ui.preset.value].make());
     app.setMode('deform');
+    app.commit();
   });
   ui.content.addEventListener('change', () => {
     app.content = ui.content.value as Content;
     app.requestFrame();
+    app.commit();
   });
   ui.image.addEventListener('change', () => {
     const file = ui.image.files?.[0];
@@ -102,20 +117,80 @@ export function bindControls(app: Teach): void {
       }
       app.deform();
     });
+    // One undo step per slider gesture: 'change' fires when it is released.
+    input.addEventListener('change', () => app.commit());
   }
   ui.reset.addEventListener('click', () => {
     app.deformed = Float64Array.from(app.rest);
     app.deform();
     app.requestFrame();
+    app.commit();
+  });
+  ui.undo.addEventListener('click', () => app.undo());
+  ui.redo.addEventListener('click', () => app.redo());
+  ui.share.addEventListener('click', () => {
+    const url = urlFor(app.snapshot());
+    ui.shareBox.hidden = false;
+    ui.shareUrl.value = url;
+    ui.shareUrl.select();
+    ui.shareNote.textContent = 'The page’s address carries this state too; it is also kept for your next visit.';
+    navigator.clipboard?.writeText(url).then(
+      () => (ui.shareNote.textContent = 'Copied to the clipboard. The page’s address carries this state too.'),
+      () => undefined,
+    );
+  });
+  ui.introOpen.addEventListener('click', () => openIntro());
+  ui.introClose.addEventListener('click', () => closeIntro());
+  ui.intro.addEventListener('click', (ev) => {
+    if (ev.target === ui.intro) closeIntro();
+  });
+  ui.panelTabs.addEventListener('click', (ev) => {
+    const b = (ev.target as HTMLElement).closest<HTMLButtonElement>('button[data-panel]');
+    if (b) showTab(app, b.dataset.panel as Method);
   });
   ui.exportPng.addEventListener('click', () => exportPng(app));
   ui.exportSvg.addEventListener('click', () => exportSvg(app));
   ui.stepPrev.addEventListener('click', () => setStep(app, app.step - 1));
   ui.stepNext.addEventListener('click', () => setStep(app, app.step + 1));
   window.addEventListener('keydown', (ev) => {
+    const key = ev.key.toLowerCase();
+    if ((ev.ctrlKey || ev.metaKey) && (key === 'z' || key === 'y')) {
+      const t = ev.target as HTMLElement | null;
+      if (t instanceof HTMLInputElement && t.type === 'text') return;
+      ev.preventDefault();
+      if (key === 'y' || ev.shiftKey) app.redo();
+      else app.undo();
+      return;
+    }
+    if (ev.key === 'Escape' && !ui.intro.hidden) {
+      closeIntro();
+      return;
+    }
+    if (ev.key === 'Escape' && !ui.ctxMenu.hidden) {
+      ui.ctxMenu.hidden = true;
+      return;
+    }
     if (ev.key === 'Escape' && app.mode === 'draw') {
       app.drawing = [];
       app.setMode(app.validation.ok ? app.previousMode : 'edit');
     }
   });
+}
+
+export function openIntro(): void {
+  ui.intro.hidden = false;
+  ui.introClose.focus();
+}
+
+export function closeIntro(): void {
+  ui.intro.hidden = true;
+  markIntroSeen();
+}
+
+/** On a narrow screen one panel shows at a time: the tabs choose it. */
+export function showTab(app: Teach, m: Method): void {
+  app.tab = m;
+  ui.panels.dataset.tab = m;
+  for (const b of ui.panelTabs.querySelectorAll<HTMLButtonElement>('button[data-panel]')) b.setAttribute('aria-selected', String(b.dataset.panel === m));
+  app.resize();
 }

@@ -7,8 +7,8 @@ import { traceGlyph } from './artwork.ts';
 import { bounds, segmentDistance, triangulateInside } from './geometry.ts';
 import type { GridMesh } from './geometry.ts';
 import { showError } from './page.ts';
-import { tractionFactors } from './pipeline2.ts';
-import type { V2 } from './pipeline2.ts';
+import { tractionFactors } from './fields.ts';
+import type { V2 } from './pose.ts';
 import { METHODS } from './scene.ts';
 import type { Teach } from './teach.ts';
 

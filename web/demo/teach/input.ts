@@ -1,13 +1,14 @@
 // The mouse on the three panels: dragging a vertex deforms the cage (or moves the rest cage in
 // “edit rest cage”), a click chooses the vertex or edge whose coordinate is shown, a double
-// click on an edge inserts a vertex, Shift-click or right-click deletes one, and in “draw cage”
-// clicks add vertices until the first one is clicked again.
+// click on an edge inserts a vertex, Shift-click deletes one, right-click opens a menu of these
+// actions (nothing happens without a choice in it), and in “draw cage” clicks add vertices until
+// the first one is clicked again. Every edit is committed to the undo history.
 import { CageError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import { updateHeat } from './coords.ts';
 import { segmentDistance } from './geometry.ts';
 import { showError, ui } from './page.ts';
-import type { V2 } from './pipeline2.ts';
+import type { V2 } from './pose.ts';
 import { METHODS, toScreen, toWorld } from './scene.ts';
 import type { Pick } from './scene.ts';
 import type { Teach } from './teach.ts';
@@ -64,10 +65,12 @@ function edgeAt(app: Teach, m: Method, p: V2): { edge: number; t: number } | nul
   return best;
 }
 
-/** Shows the coordinate of `pick` in the field view. */
+/** Shows the coordinate of `pick` in the field view (turning the field on). */
 function choose(app: Teach, pick: Pick): void {
   app.pick = pick;
   ui.pick.value = `${pick.kind === 'vertex' ? 'v' : 'e'}${pick.index}`;
+  app.overlays.field = true;
+  ui.field.checked = true;
   updateHeat(app);
   app.requestFrame();
 }
@@ -78,6 +81,7 @@ function closeDrawing(app: Teach): void {
   app.mode = 'edit';
   app.setRest(flat);
   app.setMode(app.validation.ok ? 'deform' : 'edit');
+  app.commit();
 }
 
 function insertVertex(app: Teach, edge: number, t: number): void {
@@ -91,6 +95,7 @@ function insertVertex(app: Teach, edge: number, t: number): void {
   };
   app.pick = { kind: 'vertex', index: edge + 1 };
   app.setRest(ins(app.rest), ins(app.deformed));
+  app.commit();
 }
 
 function deleteVertex(app: Teach, i: number): void {
@@ -105,6 +110,46 @@ function deleteVertex(app: Teach, i: number): void {
   };
   app.pick = { kind: 'vertex', index: 0 };
   app.setRest(del(app.rest), del(app.deformed));
+  app.commit();
+}
+
+/** The right-click menu at (x, y) (client pixels): the actions for the vertex or edge there. */
+function openMenu(app: Teach, m: Method, ev: MouseEvent): void {
+  const p = pointer(m, ev);
+  const i = vertexAt(app, m, p);
+  const e = i < 0 ? edgeAt(app, m, p) : null;
+  const items: [string, () => void][] = [];
+  if (i >= 0) {
+    items.push([`show the coordinate of vertex ${i}`, () => choose(app, { kind: 'vertex', index: i })]);
+    items.push([`delete vertex ${i}`, () => deleteVertex(app, i)]);
+  } else if (e) {
+    items.push([`show the coordinate of edge ${e.edge}`, () => choose(app, { kind: 'edge', index: e.edge })]);
+    items.push([`insert a vertex here`, () => insertVertex(app, e.edge, e.t)]);
+  }
+  const menu = ui.ctxMenu;
+  if (!items.length || app.mode === 'draw') {
+    menu.hidden = true;
+    return;
+  }
+  menu.innerHTML = '';
+  items.forEach(([text, act], j) => {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.setAttribute('role', 'menuitem');
+    b.dataset.action = j === 0 ? 'show' : i >= 0 ? 'delete' : 'insert';
+    b.textContent = text;
+    b.addEventListener('click', () => {
+      menu.hidden = true;
+      act();
+    });
+    menu.append(b);
+  });
+  menu.hidden = false;
+  const w = menu.offsetWidth;
+  const h = menu.offsetHeight;
+  menu.style.left = `${Math.max(0, Math.min(ev.clientX, window.innerWidth - w - 4))}px`;
+  menu.style.top = `${Math.max(0, Math.min(ev.clientY, window.innerHeight - h - 4))}px`;
+  (menu.firstElementChild as HTMLElement | null)?.focus();
 }
 
 export function bindInput(app: Teach): void {
@@ -112,6 +157,7 @@ export function bindInput(app: Teach): void {
 
   const onDown = (m: Method, ev: PointerEvent): void => {
     if (ev.button !== 0) return;
+    ui.ctxMenu.hidden = true;
     const p = pointer(m, ev);
     const w = toWorld(app.views[m], p[0], p[1]);
     if (app.mode === 'draw') {
@@ -182,9 +228,13 @@ export function bindInput(app: Teach): void {
     const c = ui.canvases[d.method];
     if (c.hasPointerCapture(ev.pointerId)) c.releasePointerCapture(ev.pointerId);
     if (!d.moved) choose(app, { kind: 'vertex', index: d.index });
-    else if (app.mode === 'edit') {
-      app.rebuildPending = false;
-      app.setRest(Float64Array.from(app.deformed));
+    else {
+      if (app.mode === 'edit') {
+        app.rebuildPending = false;
+        app.setRest(Float64Array.from(app.deformed));
+        app.mode = 'edit';
+      }
+      app.commit();
     }
     app.requestFrame();
   };
@@ -206,8 +256,7 @@ export function bindInput(app: Teach): void {
     canvas.addEventListener('dblclick', (ev) => onDoubleClick(m, ev));
     canvas.addEventListener('contextmenu', (ev) => {
       ev.preventDefault();
-      const i = vertexAt(app, m, pointer(m, ev));
-      if (i >= 0 && app.mode !== 'draw') deleteVertex(app, i);
+      openMenu(app, m, ev);
     });
     canvas.addEventListener('pointerleave', () => {
       app.cursor = null;
@@ -216,3 +265,8 @@ export function bindInput(app: Teach): void {
     new ResizeObserver(() => app.resize()).observe(canvas);
   }
 }
+
+/** A press anywhere outside the menu closes it. */
+document.addEventListener('pointerdown', (ev) => {
+  if (!ui.ctxMenu.hidden && !ui.ctxMenu.contains(ev.target as Node)) ui.ctxMenu.hidden = true;
+});

@@ -1,19 +1,23 @@
 // Somigliana — the 2D teaching tool. One cage, three deformers side by side (MVC | Green |
 // Somigliana) on the same edit, with the coordinate functions, normals, tractions and the
 // similarity fit drawn on demand, and an explanation panel that steps through the deformation
-// pipeline (docs/math.md#deformation-pipeline) on the current cage. The deformations come from the
-// library (its public entry, as a user would import it); the per-step numbers are recomputed for
-// display in pipeline2.ts.
+// pipeline (docs/math.md#deformation-pipeline) on the current cage. The deformations and every
+// number of the explanation come from the library (its public entry, as a user would import it;
+// the per-step numbers from its pose2D).
 //
 // This file starts the page and exposes the test hooks; teach.ts holds the state and its flow.
 
 import 'katex/dist/katex.min.css';
-import { init } from '../../src/index.ts';
-import type { Method } from '../../src/index.ts';
+import { Cage, init, pose2D } from '../../src/index.ts';
+import type { Method, Pose2D } from '../../src/index.ts';
 import { STEPS } from './explain.ts';
 import { PRESETS } from './geometry.ts';
 import { showError, shownErrors, ui } from './page.ts';
-import type { Pose } from './pipeline2.ts';
+import { openIntro } from './controls.ts';
+import type { Highlight } from './explain.ts';
+import type { LabelBox, LegendItem } from './overlays.ts';
+import type { Pose } from './pose.ts';
+import { decodeState, introSeen, loadLocal, stateFromUrl } from './state.ts';
 import { toScreen } from './scene.ts';
 import type { Content, Mode, Pick } from './scene.ts';
 import { Teach } from './teach.ts';
@@ -40,9 +44,20 @@ interface TeachHooks {
   checksum(method: Method): number;
   heat(method: Method): HeatStats | null;
   readouts(): Partial<Record<Method, Readout>>;
-  /** |x̃ (library) − x̃ (this page's step 7 from the stored row)| at the probe point. */
-  stepCheck(): number;
+  /** The pose the explanation shows (its `engine` part: what pose2D returned). */
   pose(): Pose | null;
+  /** A fresh call of the library's pose2D for the current cage and parameters (the wasm API itself). */
+  enginePose(): Pose2D | null;
+  /** Step 4's edge labels as placed in the last draw, and how many edges there are. */
+  labels(): { shown: LabelBox[]; total: number };
+  legend(method: Method): LegendItem[];
+  colourBar(method: Method): { min: number; max: number } | null;
+  readonly highlight: Highlight | null;
+  readonly undoDepth: number;
+  readonly overlays: { field: boolean; normals: boolean; tractions: boolean; ghost: boolean };
+  readonly params: { nu: number; blend: number; bulging: string; sigma: number };
+  readonly rest: number[];
+  readonly deformed: number[];
   readonly lastExport: { kind: string; bytes: number; text?: string } | null;
   readonly errors: string[];
 }
@@ -104,11 +119,37 @@ function hooks(app: Teach): TeachHooks {
       return app.overlays.field ? (app.heatStats[m] ?? null) : null;
     },
     readouts: () => app.readouts,
-    stepCheck() {
-      const p = app.probeCheck;
-      return p ? Math.hypot(p.library[0] - p.recomputed[0], p.library[1] - p.recomputed[1]) : NaN;
-    },
     pose: () => app.pose,
+    enginePose() {
+      if (!app.validation.ok) return null;
+      const cage = Cage.polygon(app.rest);
+      try {
+        return pose2D(cage, app.deformed, app.params);
+      } finally {
+        cage.dispose();
+      }
+    },
+    labels: () => app.labels,
+    legend: (m) => app.legends[m] ?? [],
+    colourBar: (m) => app.colourBars[m] ?? null,
+    get highlight() {
+      return app.highlight;
+    },
+    get undoDepth() {
+      return app.history?.depth ?? 0;
+    },
+    get overlays() {
+      return { ...app.overlays };
+    },
+    get params() {
+      return { ...app.params };
+    },
+    get rest() {
+      return Array.from(app.rest);
+    },
+    get deformed() {
+      return Array.from(app.deformed);
+    },
     get lastExport() {
       return app.lastExport;
     },
@@ -119,7 +160,23 @@ function hooks(app: Teach): TeachHooks {
 async function main(): Promise<void> {
   await init();
   const app = new Teach();
-  app.setRest(PRESETS[ui.preset.value].make());
+  // The state of the link, else of the last visit, else the chosen preset.
+  const saved = stateFromUrl() ?? loadLocal();
+  let restored = false;
+  if (saved) {
+    try {
+      app.applyState(decodeState(saved));
+      restored = true;
+    } catch (e) {
+      showError(e);
+    }
+  }
+  if (!restored) {
+    app.preset = ui.preset.value;
+    app.setRest(PRESETS[ui.preset.value].make());
+  }
+  app.commit();
+  if (!introSeen()) openIntro();
   const h = hooks(app);
   window.__teach = h;
   app.draw();

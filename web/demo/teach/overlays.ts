@@ -3,7 +3,8 @@
 // computes, drawn over the Somigliana panel.
 
 import type { Painter } from './painter.ts';
-import { edgeVector, vertexMatrix, type V2 } from './pipeline2.ts';
+import { edgeVector, vertexMatrix } from './fields.ts';
+import type { V2 } from './pose.ts';
 import { arrow, COLOURS, heatColour, label, loopScreen, midpoint, niceStep, toScreen } from './scene.ts';
 import type { Scene, View } from './scene.ts';
 
@@ -132,10 +133,199 @@ export function drawMatrixField(p: Painter, v: View, s: Scene, screen: Float64Ar
   }
 }
 
-/** What explanation step `s.step` computes, drawn over the Somigliana panel. */
-export function drawStep(p: Painter, v: View, s: Scene): void {
+/** A label's box on the panel, CSS pixels. */
+export interface LabelBox {
+  edge: number;
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+const overlaps = (a: LabelBox, b: LabelBox): boolean => a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+
+/**
+ * Step 4's "λ … η …" labels beside the edges: each tries a few places along its edge normal
+ * (outside first) and is left out when every place would overlap a label already placed, the
+ * panel's title or its edge; the table below the formula lists every edge.
+ */
+function placeStretchLabels(p: Painter, v: View, s: Scene): { shown: LabelBox[]; total: number } {
+  const ps = s.pose!;
+  const n = s.rest.length / 2;
+  const size = 10;
+  const shown: LabelBox[] = [];
+  const blocked: LabelBox[] = [{ edge: -1, x: 0, y: 0, width: v.width, height: 46 }];
+  // Longest edges first: their labels matter most and have the most room.
+  const order = Array.from({ length: n }, (_, k) => k).sort((a, b) => ps.length[b] - ps.length[a]);
+  for (const k of order) {
+    const text = `λ ${ps.lambda[k].toFixed(2)} η ${ps.eta[k].toFixed(2)}`;
+    const width = p.measure(text, size) + 4;
+    const height = size + 4;
+    const m = toScreen(v, ...midpoint(s.deformed, k));
+    const nx = ps.normal[k][0];
+    const ny = -ps.normal[k][1];
+    for (const d of [16, 30, 46, -16]) {
+      const cx = m[0] + d * nx;
+      const cy = m[1] + d * ny;
+      const box: LabelBox = { edge: k, x: cx - width / 2, y: cy - height / 2, width, height };
+      if (box.x < 0 || box.y < 0 || box.x + width > v.width || box.y + height > v.height - 24) continue;
+      if (shown.some((o) => overlaps(o, box)) || blocked.some((o) => overlaps(o, box))) continue;
+      shown.push(box);
+      const e = ps.eta[k] / ps.scale;
+      const colour = e > 1.0005 ? '#d22f27' : e < 0.9995 ? '#2f6fdf' : '#5b6678';
+      p.text(cx, cy + size / 2 - 1, text, { colour, size, align: 'center', halo: true });
+      break;
+    }
+  }
+  if (shown.length < n) p.text(v.width - 8, v.height - 30, `${shown.length}/${n} labels fit (all in the table)`, { colour: COLOURS.muted, size: 11, align: 'right', halo: true });
+  return { shown, total: n };
+}
+
+/** The quantity a glossary entry names, drawn bold in yellow over the Somigliana panel. */
+export function drawHighlight(p: Painter, v: View, s: Scene): void {
   const ps = s.pose;
-  if (!ps) return;
+  const h = s.highlight;
+  if (!ps || !h) return;
+  const n = s.rest.length / 2;
+  const def = s.deformed;
+  const hl = { stroke: COLOURS.highlight, width: 7, alpha: 0.8 };
+  const L = 30;
+  const mid = (k: number): V2 => toScreen(v, ...midpoint(def, k));
+  switch (h) {
+    case 'rest':
+      p.path([loopScreen(v, s.rest)], true, hl);
+      break;
+    case 'deformed':
+      p.path([loopScreen(v, def)], true, hl);
+      for (let i = 0; i < n; i++) p.circle(...toScreen(v, def[2 * i], def[2 * i + 1]), 9, { fill: COLOURS.highlight, alpha: 0.8 });
+      break;
+    case 'registered':
+      p.path([loopScreen(v, ps.registered)], true, hl);
+      break;
+    case 'centroids': {
+      const a = toScreen(v, ...ps.restCentroid);
+      const b = toScreen(v, ...ps.centroid);
+      p.circle(a[0], a[1], 10, { fill: COLOURS.highlight, alpha: 0.85 });
+      p.circle(b[0], b[1], 10, { fill: COLOURS.highlight, alpha: 0.85 });
+      break;
+    }
+    case 'rotation': {
+      const b = toScreen(v, ...ps.centroid);
+      arrow(p, b[0], b[1], 40 * Math.cos(ps.angle), -40 * Math.sin(ps.angle), COLOURS.highlight, 6);
+      break;
+    }
+    case 'edge-normals':
+    case 'edge-rotations':
+    case 'tractions':
+    case 'balanced':
+      for (let k = 0; k < n; k++) {
+        const m = mid(k);
+        const d = h === 'edge-normals' ? [ps.normal[k][0], ps.normal[k][1]] : ps.direction[k];
+        const len = h === 'balanced' ? (L * ps.balanced[k]) / (2 / (1 - 2 * s.nu)) : h === 'tractions' ? (L * ps.magnitude[k]) / (2 / (1 - 2 * s.nu)) : L;
+        arrow(p, m[0], m[1], len * d[0], -len * d[1], COLOURS.highlight, 6);
+      }
+      break;
+    case 'vertex-normals':
+    case 'vertex-rotations':
+      for (let i = 0; i < n; i++) {
+        const q = toScreen(v, def[2 * i], def[2 * i + 1]);
+        const a = ps.vertexAngle[i];
+        const r0 = ps.restVertexNormal[i];
+        const d = h === 'vertex-normals' ? ps.vertexNormal[i] : [Math.cos(a) * r0[0] - Math.sin(a) * r0[1], Math.sin(a) * r0[0] + Math.cos(a) * r0[1]];
+        arrow(p, q[0], q[1], L * d[0], -L * d[1], COLOURS.highlight, 6);
+      }
+      break;
+    case 'edge-lengths':
+    case 'stretch-labels':
+      for (let k = 0; k < n; k++) {
+        const b = (k + 1) % n;
+        p.path([loopScreen(v, [def[2 * k], def[2 * k + 1], def[2 * b], def[2 * b + 1]])], false, hl);
+      }
+      break;
+    case 'net-force': {
+      const c = toScreen(v, ...ps.centroid);
+      p.circle(c[0], c[1], 14, { stroke: COLOURS.highlight, width: 6, alpha: 0.85 });
+      break;
+    }
+    case 'probe':
+      if (s.deformedProbe) {
+        const q = toScreen(v, ...s.deformedProbe);
+        p.circle(q[0], q[1], 14, { fill: COLOURS.highlight, alpha: 0.8 });
+      }
+      break;
+    case 'vertex-field':
+    case 'edge-field': {
+      // The chosen vertex (or edge) whose coordinate "field" shows.
+      const k = s.pick.index;
+      if (s.pick.kind === 'vertex' && k < n) p.circle(...toScreen(v, def[2 * k], def[2 * k + 1]), 14, { fill: COLOURS.highlight, alpha: 0.85 });
+      else if (k < n) {
+        const b = (k + 1) % n;
+        p.path([loopScreen(v, [def[2 * k], def[2 * k + 1], def[2 * b], def[2 * b + 1]])], false, hl);
+      }
+      break;
+    }
+  }
+}
+
+/** One line of a panel's legend: a short sample of the stroke and what it means. */
+export interface LegendItem {
+  label: string;
+  colour: string;
+  dash?: number[];
+  width: number;
+  /** Drawn as an arrow (else as a line). */
+  arrow: boolean;
+}
+
+/** The legend box at the panel's lower left. */
+export function drawLegend(p: Painter, v: View, items: LegendItem[]): void {
+  if (!items.length) return;
+  const size = 11;
+  const row = 16;
+  const w = 44 + Math.max(...items.map((i) => p.measure(i.label, size)));
+  const h = 8 + row * items.length;
+  const x = 8;
+  const y = v.height - 30 - h;
+  p.path([[x, y, x + w, y, x + w, y + h, x, y + h]], true, { fill: 'rgba(255, 255, 255, 0.9)', stroke: COLOURS.axis, width: 1 });
+  items.forEach((it, j) => {
+    const cy = y + 4 + row * j + row / 2;
+    if (it.arrow) arrow(p, x + 6, cy, 26, 0, it.colour, it.width, it.dash);
+    else p.segments([x + 6, cy, x + 32, cy], { stroke: it.colour, width: it.width, dash: it.dash });
+    p.text(x + 38, cy + 4, it.label, { colour: COLOURS.ink, size });
+  });
+}
+
+/** A vertical colour bar at the panel's right edge for the heat map's range [min, max]. */
+export function drawColourBar(p: Painter, v: View, min: number, max: number): void {
+  const scale = max > 0 ? max : 1;
+  const lo = Math.min(0, min);
+  const hi = Math.max(max, lo + 1e-12);
+  const x = v.width - 26;
+  const top = 58;
+  const bottom = v.height - 40;
+  const steps = 48;
+  for (let j = 0; j < steps; j++) {
+    const y0 = bottom - ((bottom - top) * j) / steps;
+    const y1 = bottom - ((bottom - top) * (j + 1)) / steps;
+    const value = lo + ((hi - lo) * (j + 0.5)) / steps;
+    const c = heatColour(value, scale);
+    p.path([[x, y0, x + 12, y0, x + 12, y1, x, y1]], true, { fill: c, stroke: c, width: 0.5 });
+  }
+  p.path([[x, top, x + 12, top, x + 12, bottom, x, bottom]], true, { stroke: COLOURS.muted, width: 1 });
+  p.text(x + 12, top - 6, max.toFixed(3), { colour: COLOURS.ink, size: 10, align: 'right', halo: true });
+  p.text(x + 12, bottom + 13, min.toFixed(3), { colour: COLOURS.ink, size: 10, align: 'right', halo: true });
+  if (min < 0 && max > 0) {
+    const y0 = bottom - ((bottom - top) * (0 - lo)) / (hi - lo);
+    p.segments([x - 4, y0, x + 12, y0], { stroke: COLOURS.ink, width: 1 });
+    p.text(x - 6, y0 + 4, '0', { colour: COLOURS.ink, size: 10, align: 'right', halo: true });
+  }
+}
+
+/** What explanation step `s.step` computes, drawn over the Somigliana panel; step 4 returns its labels. */
+export function drawStep(p: Painter, v: View, s: Scene): { shown: LabelBox[]; total: number } | null {
+  const ps = s.pose;
+  if (!ps) return null;
+  let placed: { shown: LabelBox[]; total: number } | null = null;
   const n = s.rest.length / 2;
   const def = s.deformed;
   const L = 26;
@@ -178,9 +368,8 @@ export function drawStep(p: Painter, v: View, s: Scene): void {
         const colour = e > 1.0005 ? '#d22f27' : e < 0.9995 ? '#2f6fdf' : '#7a8699';
         const w = 2 + Math.min(6, 40 * Math.abs(e - 1));
         p.path([loopScreen(v, [def[2 * k], def[2 * k + 1], def[2 * b], def[2 * b + 1]])], false, { stroke: colour, width: w, alpha: 0.8 });
-        const m = toScreen(v, ...midpoint(def, k));
-        label(p, m[0] + 18 * ps.normal[k][0], m[1] - 18 * ps.normal[k][1] + 4, `λ ${ps.lambda[k].toFixed(2)} η ${ps.eta[k].toFixed(2)}`, colour, 10);
       }
+      placed = placeStretchLabels(p, v, s);
       break;
     case 4:
     case 5: {
@@ -214,4 +403,5 @@ export function drawStep(p: Painter, v: View, s: Scene): void {
       break;
     }
   }
+  return placed;
 }

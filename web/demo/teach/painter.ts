@@ -30,6 +30,8 @@ export interface Painter {
   segments(seg: ArrayLike<number>, style: Style): void;
   circle(x: number, y: number, r: number, style: Style): void;
   text(x: number, y: number, s: string, style: TextStyle): void;
+  /** Width in pixels of `s` drawn at `size` (the same font as `text`). */
+  measure(s: string, size: number, bold?: boolean): number;
   /** Draws the triangle `src` (texture pixels) of `image` onto the triangle `dst`. */
   texturedTriangle(image: CanvasImageSource, imageId: string, src: ArrayLike<number>, dst: ArrayLike<number>): void;
 }
@@ -65,6 +67,16 @@ function grow(t: ArrayLike<number>, px: number): number[] {
     out.push(t[2 * k] + (dx / l) * px, t[2 * k + 1] + (dy / l) * px);
   }
   return out;
+}
+
+let measurer: CanvasRenderingContext2D | null = null;
+
+/** Width of `s` in the painters' font, measured on an offscreen canvas (both back ends agree). */
+export function textWidth(s: string, size: number, bold = false): number {
+  measurer ??= document.createElement('canvas').getContext('2d');
+  if (!measurer) return 0.6 * size * s.length;
+  measurer.font = `${bold ? '600 ' : ''}${size}px system-ui, sans-serif`;
+  return measurer.measureText(s).width;
 }
 
 export class CanvasPainter implements Painter {
@@ -137,6 +149,10 @@ export class CanvasPainter implements Painter {
       ctx.strokeText(s, x, y);
     }
     ctx.fillText(s, x, y);
+  }
+
+  measure(s: string, size: number, bold = false): number {
+    return textWidth(s, size, bold);
   }
 
   texturedTriangle(image: CanvasImageSource, _id: string, src: ArrayLike<number>, dst: ArrayLike<number>): void {
@@ -215,6 +231,10 @@ export class SvgPainter implements Painter {
     this.parts.push(
       `<text x="${f(x)}" y="${f(y)}" font-family="system-ui, sans-serif" font-size="${style.size}"${style.bold ? ' font-weight="600"' : ''} text-anchor="${anchor}" fill="${style.colour}"${style.halo ? ' stroke="#ffffff" stroke-width="3" stroke-opacity="0.9" paint-order="stroke"' : ''}>${esc(s)}</text>`,
     );
+  }
+
+  measure(s: string, size: number, bold = false): number {
+    return textWidth(s, size, bold);
   }
 
   texturedTriangle(_image: CanvasImageSource, id: string, src: ArrayLike<number>, dst: ArrayLike<number>): void {

@@ -3,7 +3,8 @@
 
 import { findDefects } from './geometry.ts';
 import type { Painter } from './painter.ts';
-import { drawHeat, drawMatrixField, drawStep } from './overlays.ts';
+import { drawColourBar, drawHeat, drawHighlight, drawLegend, drawMatrixField, drawStep } from './overlays.ts';
+import type { LabelBox, LegendItem } from './overlays.ts';
 import { arrow, COLOURS, label, loopScreen, meshScreen, midpoint, toScreen } from './scene.ts';
 import type { PanelData, Scene, View } from './scene.ts';
 
@@ -64,8 +65,20 @@ function drawContent(p: Painter, v: View, s: Scene, d: PanelData, screen: Float6
   }
 }
 
+/** What a panel's draw placed: its legend, its colour bar's range, step 4's labels. */
+export interface PanelDrawn {
+  legend: LegendItem[];
+  bar: { min: number; max: number } | null;
+  labels: { shown: LabelBox[]; total: number } | null;
+}
+
+/** The overlays' looks, shared by the drawing and the legend. */
+const NORMAL_LOOK = { colour: COLOURS.normal, width: 1.4, dash: [4, 3] };
+const TRACTION_LOOK = { colour: COLOURS.balanced, width: 3 };
+
 /** Draws a whole panel. */
-export function drawPanel(p: Painter, v: View, s: Scene, d: PanelData, isSomigliana: boolean): void {
+export function drawPanel(p: Painter, v: View, s: Scene, d: PanelData, isSomigliana: boolean): PanelDrawn {
+  const drawn: PanelDrawn = { legend: [], bar: null, labels: null };
   p.clear(COLOURS.background);
   // Axes through the origin.
   p.segments([0, v.cy, v.width, v.cy, v.cx, 0, v.cx, v.height], { stroke: COLOURS.axis, width: 1 });
@@ -90,15 +103,23 @@ export function drawPanel(p: Painter, v: View, s: Scene, d: PanelData, isSomigli
     }
     label(p, v.width / 2, v.height - 14, 'click to add vertices · click the first vertex to close · Esc cancels', COLOURS.muted, 12);
     drawTitle(p, d, 'drawing a cage');
-    return;
+    return drawn;
   }
 
   if (s.valid && s.mesh && d.out) {
     // Rest cage, faint and dashed, under everything.
     p.path([loopScreen(v, s.rest)], true, { stroke: COLOURS.rest, width: 1, dash: [5, 4] });
     const screen = meshScreen(v, d.out, s.mesh.points.length / 2);
-    if (s.overlays.field && d.heat) drawHeat(p, s, d.heat, screen, isSomigliana ? 0.45 : 0.92);
-    else drawContent(p, v, s, d, screen);
+    if (s.overlays.field && d.heat) {
+      drawHeat(p, s, d.heat, screen, isSomigliana ? 0.45 : 0.92);
+      let min = Infinity;
+      let max = -Infinity;
+      for (const x of d.heat) {
+        min = Math.min(min, x);
+        max = Math.max(max, x);
+      }
+      drawn.bar = { min, max };
+    } else drawContent(p, v, s, d, screen);
     if (s.overlays.field && isSomigliana) drawMatrixField(p, v, s, screen);
     if (isSomigliana && s.overlays.ghost && s.pose && s.step !== 0) {
       p.path([loopScreen(v, s.pose.registered)], true, { stroke: COLOURS.ghost, width: 1.5, dash: [6, 4], alpha: 0.7 });
@@ -129,18 +150,23 @@ export function drawPanel(p: Painter, v: View, s: Scene, d: PanelData, isSomigli
     if (s.overlays.normals) {
       for (let k = 0; k < n; k++) {
         const m = toScreen(v, ...midpoint(s.deformed, k));
-        arrow(p, m[0], m[1], 22 * s.pose.normal[k][0], -22 * s.pose.normal[k][1], COLOURS.normal, 1.6);
+        arrow(p, m[0], m[1], 22 * s.pose.normal[k][0], -22 * s.pose.normal[k][1], NORMAL_LOOK.colour, NORMAL_LOOK.width, NORMAL_LOOK.dash);
       }
+      drawn.legend.push({ label: 'normals nₖ (unit, outward)', arrow: true, ...NORMAL_LOOK });
     }
     if (isSomigliana && s.overlays.tractions) {
       const cd = 2 / (1 - 2 * s.nu);
       for (let k = 0; k < n; k++) {
         const m = toScreen(v, ...midpoint(s.deformed, k));
         const len = (30 * s.pose.balanced[k]) / cd;
-        arrow(p, m[0], m[1], len * s.pose.direction[k][0], -len * s.pose.direction[k][1], COLOURS.balanced, 2);
+        arrow(p, m[0], m[1], len * s.pose.direction[k][0], -len * s.pose.direction[k][1], TRACTION_LOOK.colour, TRACTION_LOOK.width);
       }
+      drawn.legend.push({ label: 'tractions m′ₖ tₖ (rest: 30 px)', arrow: true, ...TRACTION_LOOK });
     }
-    if (isSomigliana) drawStep(p, v, s);
+    if (isSomigliana) {
+      drawn.labels = drawStep(p, v, s);
+      drawHighlight(p, v, s);
+    }
   }
 
   for (let i = 0; i < n; i++) {
@@ -151,7 +177,13 @@ export function drawPanel(p: Painter, v: View, s: Scene, d: PanelData, isSomigli
   }
   if (!s.valid) label(p, v.width / 2, v.height - 14, s.invalidMessage, COLOURS.invalid, 12);
   else if (d.note) label(p, v.width / 2, v.height - 14, d.note, COLOURS.muted, 11);
+  if (drawn.legend.length) {
+    drawn.legend.unshift({ label: 'rest cage', arrow: false, colour: COLOURS.rest, width: 1, dash: [5, 4] });
+    drawLegend(p, v, drawn.legend);
+  }
+  if (drawn.bar) drawColourBar(p, v, drawn.bar.min, drawn.bar.max);
   drawTitle(p, d, d.readout);
+  return drawn;
 }
 
 function drawTitle(p: Painter, d: PanelData, line: string): void {

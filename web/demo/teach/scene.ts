@@ -5,7 +5,8 @@
 import type { Method } from '../../src/index.ts';
 import type { Defects, GridMesh } from './geometry.ts';
 import type { Painter } from './painter.ts';
-import type { Pose, V2 } from './pipeline2.ts';
+import type { Pose, V2 } from './pose.ts';
+import type { Highlight } from './explain.ts';
 
 /** The three panels, left to right. */
 export const METHODS: Method[] = ['mvc', 'green', 'somigliana'];
@@ -75,6 +76,8 @@ export interface Scene {
   active: number;
   /** Where the probe point of step 7 lands (library output). */
   deformedProbe: V2 | null;
+  /** What a hovered glossary entry names. */
+  highlight: Highlight | null;
 }
 
 export const COLOURS = {
@@ -92,6 +95,7 @@ export const COLOURS = {
   ink: '#1d2430',
   muted: '#5b6678',
   negative: '#6a2bb8',
+  highlight: '#ffcc00',
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -146,7 +150,7 @@ export function loopScreen(v: View, flat: ArrayLike<number>): number[] {
 }
 
 /** An arrow from (x, y) by (dx, dy), all in screen pixels. */
-export function arrow(p: Painter, x: number, y: number, dx: number, dy: number, colour: string, width = 2): void {
+export function arrow(p: Painter, x: number, y: number, dx: number, dy: number, colour: string, width = 2, dash?: number[]): void {
   const l = Math.hypot(dx, dy);
   if (!(l > 0.5)) return;
   const ux = dx / l;
@@ -154,7 +158,7 @@ export function arrow(p: Painter, x: number, y: number, dx: number, dy: number, 
   const h = Math.min(8, 0.4 * l + 3);
   const tx = x + dx;
   const ty = y + dy;
-  p.segments([x, y, tx - ux * h * 0.6, ty - uy * h * 0.6], { stroke: colour, width });
+  p.segments([x, y, tx - ux * h * 0.6, ty - uy * h * 0.6], { stroke: colour, width, dash });
   p.path([[tx, ty, tx - ux * h - uy * h * 0.45, ty - uy * h + ux * h * 0.45, tx - ux * h + uy * h * 0.45, ty - uy * h - ux * h * 0.45]], true, {
     fill: colour,
   });

@@ -1,6 +1,8 @@
 // The explanation panel: the step buttons, and for the current step its title, what the
-// Somigliana panel shows, the formula and the numbers on the current cage.
-import { STEPS, formulaHtml } from './explain.ts';
+// Somigliana panel shows, the formula, the glossary of its symbols (hover or focus an entry to
+// highlight that quantity on the Somigliana panel) and the engine's numbers on the current cage.
+import { STEPS, formulaHtml, glossaryHtml } from './explain.ts';
+import type { Highlight } from './explain.ts';
 import { ui } from './page.ts';
 import type { Teach } from './teach.ts';
 
@@ -10,6 +12,25 @@ export function buildStepButtons(app: Teach): void {
     const b = (ev.target as HTMLElement).closest('button');
     if (b?.dataset.step) setStep(app, Number(b.dataset.step));
   });
+  const show = (ev: Event): void => {
+    const li = (ev.target as HTMLElement).closest<HTMLElement>('li[data-show]');
+    const h = (li?.dataset.show as Highlight | undefined) ?? null;
+    if (h === app.highlight) return;
+    for (const el of ui.stepGlossary.querySelectorAll('li.on')) el.classList.remove('on');
+    li?.classList.add('on');
+    app.highlight = h;
+    app.requestFrame();
+  };
+  const clear = (): void => {
+    if (app.highlight === null) return;
+    for (const el of ui.stepGlossary.querySelectorAll('li.on')) el.classList.remove('on');
+    app.highlight = null;
+    app.requestFrame();
+  };
+  ui.stepGlossary.addEventListener('mouseover', show);
+  ui.stepGlossary.addEventListener('focusin', show);
+  ui.stepGlossary.addEventListener('mouseleave', clear);
+  ui.stepGlossary.addEventListener('focusout', clear);
   setStep(app, 0);
 }
 
@@ -19,6 +40,8 @@ export function setStep(app: Teach, i: number): void {
   ui.stepTitle.textContent = s.title;
   ui.stepShows.textContent = `On the Somigliana panel: ${s.shows}.`;
   ui.stepFormula.innerHTML = formulaHtml(app.step);
+  ui.stepGlossary.innerHTML = glossaryHtml(app.step);
+  app.highlight = null;
   ui.stepPrev.disabled = app.step === 0;
   ui.stepNext.disabled = app.step === STEPS.length - 1;
   for (const b of ui.stepButtons.querySelectorAll('button')) b.setAttribute('aria-pressed', String(Number(b.dataset.step) === app.step));
@@ -32,5 +55,5 @@ export function updateNumbers(app: Teach): void {
     ui.stepNumbers.innerHTML = '<p class="hint">No valid cage yet.</p>';
     return;
   }
-  ui.stepNumbers.innerHTML = STEPS[app.step].numbers({ pose: app.pose, params: app.params, probe: app.probeCheck });
+  ui.stepNumbers.innerHTML = STEPS[app.step].numbers({ pose: app.pose, params: app.params, probe: app.probeOut });
 }

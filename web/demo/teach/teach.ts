@@ -1,8 +1,9 @@
 // The teaching tool's state and its flow: the rest and deformed cage (validated by the library),
 // the content inside it, the three deformers' results, the mode and the explanation step, and
-// the frame loop that redraws the three panels. Around it: coords.ts (content and coordinates),
-// controls.ts (the toolbar and side panel), input.ts (the mouse on the panels), steps.ts (the
-// explanation), export.ts (PNG and SVG).
+// the frame loop that redraws the three panels, and the undo history of every edit (autosaved,
+// and carried by the URL). Around it: coords.ts (content and coordinates), controls.ts (the
+// toolbar and side panel), input.ts (the mouse on the panels), steps.ts (the explanation),
+// pose.ts (the engine's pose values), state.ts (history and links), export.ts (PNG and SVG).
 import { Cage, CageError } from '../../src/index.ts';
 import type { Bulging, CageDeformer, Method } from '../../src/index.ts';
 import { bindControls, fillPickOptions, showValidation } from './controls.ts';
@@ -12,13 +13,18 @@ import { findDefects, reversed } from './geometry.ts';
 import type { Defects, GridMesh } from './geometry.ts';
 import { bindInput } from './input.ts';
 import { CanvasPainter } from './painter.ts';
-import { pose as computePose, solvePoint } from './pipeline2.ts';
-import type { Pose, V2 } from './pipeline2.ts';
+import { enginePose } from './pose.ts';
+import type { Pose, V2 } from './pose.ts';
+import type { Highlight } from './explain.ts';
+import { History, saveLocal, urlFor } from './state.ts';
+import type { TeachState } from './state.ts';
+import { PRESETS } from './geometry.ts';
 import { drawPanel } from './render.ts';
 import { METHODS } from './scene.ts';
 import type { Content, Mode, PanelData, Pick, Scene, Texture, View } from './scene.ts';
 import { buildStepButtons, updateNumbers } from './steps.ts';
 import { showError, ui } from './page.ts';
+import type { LabelBox, LegendItem } from './overlays.ts';
 
 const TITLES: Record<Method, string> = { mvc: 'Mean value (MVC)', green: 'Green', somigliana: 'Somigliana' };
 /** Half the side of the world box every panel shows. */
@@ -73,9 +79,19 @@ export class Teach {
   overlays = { field: false, normals: false, tractions: false, ghost: true };
   step = 0;
   pose: Pose | null = null;
-  /** The mesh point whose step 7 the explanation recomputes. */
+  /** The mesh point whose step 7 the explanation shows. */
   probe = -1;
-  probeCheck: { x: V2; library: V2; recomputed: V2 } | null = null;
+  probeOut: { x: V2; library: V2 } | null = null;
+  /** The quantity a hovered glossary entry highlights on the Somigliana panel. */
+  highlight: Highlight | null = null;
+  /** The panel shown on a narrow screen (tabs). */
+  tab: Method = 'somigliana';
+  preset = 'star';
+  history: History | null = null;
+  /** What the last draw placed: step 4's edge labels, each panel's legend and colour bar. */
+  labels: { shown: LabelBox[]; total: number } = { shown: [], total: 0 };
+  legends: Partial<Record<Method, LegendItem[]>> = {};
+  colourBars: Partial<Record<Method, { min: number; max: number } | null>> = {};
   readouts: Partial<Record<Method, Readout>> = {};
   heat: Partial<Record<Method, Float64Array | null>> = {};
   heatStats: Partial<Record<Method, HeatStats | null>> = {};
@@ -163,17 +179,16 @@ export class Teach {
       showError(e);
       return;
     }
-    this.pose = computePose(this.rest, this.deformed, this.params);
+    try {
+      this.pose = this.cage ? enginePose(this.cage, this.rest, this.deformed, this.params) : null;
+    } catch (e) {
+      this.pose = null;
+      showError(e);
+    }
     const som = this.out.somigliana;
-    const rows = this.rows.somigliana;
-    const len = this.rowLength.somigliana ?? 0;
-    if (som && rows && this.probe >= 0) {
+    if (som && this.probe >= 0) {
       const p = this.probe;
-      this.probeCheck = {
-        x: [this.points[2 * p], this.points[2 * p + 1]],
-        library: [som[2 * p], som[2 * p + 1]],
-        recomputed: solvePoint(rows.subarray(p * len, (p + 1) * len), this.deformed, this.pose, this.params.nu),
-      };
+      this.probeOut = { x: [this.points[2 * p], this.points[2 * p + 1]], library: [som[2 * p], som[2 * p + 1]] };
     }
     // Area change of the content mesh and fold-overs.
     const t = this.mesh.triangles;
@@ -197,6 +212,70 @@ export class Teach {
       r.flipped = flipped;
     }
     this.requestFrame();
+  }
+
+  // --- history, autosave and links -----------------------------------------------------------
+
+  snapshot(): TeachState {
+    return { rest: Array.from(this.rest), deformed: Array.from(this.deformed), params: { ...this.params }, content: this.content, preset: this.preset };
+  }
+
+  /** After an edit: records it for undo, and saves it (localStorage and the URL). */
+  commit(): void {
+    const s = this.snapshot();
+    if (!this.history) this.history = new History(s);
+    else this.history.commit(s);
+    this.save(s);
+  }
+
+  save(s: TeachState = this.snapshot()): void {
+    try {
+      history.replaceState(null, '', urlFor(s));
+    } catch {
+      // a sandboxed frame may refuse: the localStorage copy remains
+    }
+    saveLocal(s);
+    this.updateHistoryButtons();
+  }
+
+  updateHistoryButtons(): void {
+    ui.undo.disabled = !this.history?.canUndo;
+    ui.redo.disabled = !this.history?.canRedo;
+  }
+
+  /** Shows a state: controls, content and both cages. */
+  applyState(s: TeachState): void {
+    this.params = { ...s.params };
+    ui.nu.value = String(s.params.nu);
+    ui.blend.value = String(s.params.blend);
+    ui.sigma.value = String(s.params.sigma);
+    ui.bulging.value = s.params.bulging;
+    ui.nuValue.textContent = s.params.nu.toFixed(2);
+    ui.blendValue.textContent = s.params.blend.toFixed(2);
+    ui.sigmaValue.textContent = s.params.sigma.toFixed(2);
+    this.content = s.content;
+    ui.content.value = s.content;
+    this.preset = s.preset;
+    if (s.preset in PRESETS) ui.preset.value = s.preset;
+    this.drawing = [];
+    this.mode = 'edit';
+    this.setRest(Float64Array.from(s.rest), Float64Array.from(s.deformed));
+    if (this.validation.ok) this.setMode('deform');
+    else this.setMode('edit');
+  }
+
+  undo(): void {
+    const s = this.history?.undo();
+    if (!s) return;
+    this.applyState(s);
+    this.save(s);
+  }
+
+  redo(): void {
+    const s = this.history?.redo();
+    if (!s) return;
+    this.applyState(s);
+    this.save(s);
   }
 
   // --- modes -----------------------------------------------------------------------------------
@@ -280,7 +359,8 @@ export class Teach {
       probe: this.probe,
       hover: this.hover,
       active: this.active,
-      deformedProbe: this.probeCheck?.library ?? null,
+      deformedProbe: this.probeOut?.library ?? null,
+      highlight: this.highlight,
     };
   }
 
@@ -310,7 +390,10 @@ export class Teach {
       const v = this.views[m];
       const dpr = c.width / Math.max(1, v.width);
       ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      drawPanel(new CanvasPainter(ctx, v.width, v.height), v, scene, this.panelData(m), m === 'somigliana');
+      const drawn = drawPanel(new CanvasPainter(ctx, v.width, v.height), v, scene, this.panelData(m), m === 'somigliana');
+      this.legends[m] = drawn.legend;
+      this.colourBars[m] = drawn.bar;
+      if (m === 'somigliana') this.labels = drawn.labels ?? { shown: [], total: 0 };
     }
     updateNumbers(this);
     this.draws++;
