@@ -3,7 +3,8 @@
 // live; named poses; box selection; side by side; a state link restores the same image; the
 // autosave restores a reload; a malformed OBJ shows the error panel; the exported OBJ keeps the
 // model's faces; the gizmo rotates and scales a selection about its pivot; PLY, STL and GLB
-// import through three's loaders, and drag-and-drop import. One serial story on one page: each
+// import through three's loaders via the import dialog, and a dropped file opens that dialog
+// (editor-import.spec.mjs covers poses, framing, the dialog's choices and the cage edit mode). One serial story on one page: each
 // test starts from the state the previous one left. WebGL runs on SwiftShader (slow): waits are
 // generous.
 import { test } from '@playwright/test';
@@ -106,6 +107,21 @@ const waitReady = (p) => p.waitForFunction(() => window.__editor?.ready === true
 const control = (p, label) => p.locator('.lil-controller').filter({ has: p.locator('.lil-name', { hasText: new RegExp(`^${label}`) }) });
 const button = (p, label) => p.locator('.lil-controller.lil-function button, .lil-controller.function button').filter({ hasText: label });
 const near = (a, b, tol) => Math.abs(a - b) <= tol * Math.max(1, Math.abs(a), Math.abs(b));
+/**
+ * Imports through the import dialog ("import mesh / cage…"): the mesh file, the cage file or
+ * none, the up axis and, without a cage, the kind of cage to make ('box' or 'auto').
+ */
+const importViaDialog = async (p, mesh, { cage = null, up = 'y', kind = 'box' } = {}) => {
+  await button(p, 'import mesh / cage').click();
+  await p.locator('#import-dialog').waitFor({ state: 'visible', timeout: 10_000 });
+  await p.locator('#import-mesh').setInputFiles(mesh);
+  if (cage) await p.locator('#import-cage').setInputFiles(cage);
+  else await p.locator('#import-cage-clear').click();
+  await p.locator('#import-up').selectOption(up);
+  if (!cage) await p.locator(`#import-kind-${kind}`).check();
+  await p.locator('#import-ok').click();
+  await p.locator('#import-dialog').waitFor({ state: 'hidden', timeout: 10_000 });
+};
 /** Waits until the autosave holds the current state: a localStorage entry equal to the state link's `#state=`. */
 const autosaved = () =>
   page.waitForFunction(
@@ -499,7 +515,7 @@ test('3d: GLB and cage-pose exports download valid files', async () => {
 
 test('3d: importing a malformed OBJ shows the error panel with the typed error', async () => {
   const before = await checksum();
-  await page.locator('#file').setInputFiles({
+  await importViaDialog(page, {
     name: 'broken.obj',
     mimeType: 'text/plain',
     buffer: Buffer.from('# not a mesh\nv 0 0 zero\nf 1 2 3\n'),
@@ -516,7 +532,7 @@ test('3d: importing a malformed OBJ shows the error panel with the typed error',
 
 test('3d: importing a mesh without a cage wraps it in a box cage and deforms it', async () => {
   const star = readFileSync(join(root, 'public', 'models', 'torus.obj'));
-  await page.locator('#file').setInputFiles({ name: 'mine.obj', mimeType: 'text/plain', buffer: star });
+  await importViaDialog(page, { name: 'mine.obj', mimeType: 'text/plain', buffer: star });
   await page.waitForFunction(() => window.__editor.model === 'custom:mine.obj', null, { timeout: 60_000 });
   await settle();
   assert(await page.locator('#error').isHidden(), `the error panel shows: ${await page.locator('#error').textContent()}`);
@@ -590,7 +606,7 @@ const expectImported = async (name, mesh, shotName) => {
   assert(share(img, (r, g, b) => r - b > 60) > 0.01, `${name}: the mesh is not drawn`);
 };
 const importFile = async (name, mimeType, buffer) => {
-  await page.locator('#file').setInputFiles({ name, mimeType, buffer });
+  await importViaDialog(page, { name, mimeType, buffer });
   await importedModel(name);
 };
 
@@ -615,13 +631,18 @@ test('3d: a GLB exported by the editor imports back with the same faces', async 
   await expectImported('roundtrip.glb', sphere, '3d-import-glb');
 });
 
-test('3d: dropping an OBJ file on the view imports it (drop overlay shown, then hidden)', async () => {
+test('3d: dropping an OBJ file on the view opens the import dialog with it as the mesh (drop overlay shown, then hidden)', async () => {
   const dataTransfer = await page.evaluateHandle(() => new DataTransfer());
   await dataTransfer.evaluate((dt, text) => dt.items.add(new File([text], 'dropped.obj', { type: 'text/plain' })), toObj(smallSphere));
   await page.dispatchEvent('#view', 'dragenter', { dataTransfer });
   await page.dispatchEvent('#view', 'dragover', { dataTransfer });
   assert(await page.locator('#drop').isVisible(), 'the drop overlay does not show while dragging a file over the page');
   await page.dispatchEvent('#view', 'drop', { dataTransfer });
+  await page.locator('#import-dialog').waitFor({ state: 'visible', timeout: 10_000 });
+  const named = await page.locator('#import-mesh').evaluate((i) => i.files[0]?.name);
+  assert(named === 'dropped.obj', `the dialog names the mesh '${named}'`);
+  await page.locator('#import-kind-box').check();
+  await page.locator('#import-ok').click();
   await importedModel('dropped.obj');
   assert(await page.locator('#drop').isHidden(), 'the drop overlay still shows after the drop');
   await expectImported('dropped.obj', smallSphere, '3d-import-dropped');

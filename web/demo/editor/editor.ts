@@ -14,13 +14,14 @@ import { Gizmo } from './gizmo.ts';
 import type { GizmoMode } from './gizmo.ts';
 import { History } from './history.ts';
 import { meshGeometry } from './io.ts';
-import { loadBuiltin, loadModelIndex, restoreModel } from './models.ts';
+import { CageEdit } from './cageedit.ts';
 import type { Model, ModelInfo } from './models.ts';
-import { Panel } from './panel.ts';
+import type { Panel } from './panel.ts';
 import { notice, showError, ui } from './page.ts';
 import { Picking } from './picking.ts';
 import { Precompute } from './precompute.ts';
-import { applyDelta, cageDelta, decodeState, loadLocal, loadStoredModel, saveLocal, stateFromUrl, urlFor } from './state.ts';
+import { startEditor } from './startup.ts';
+import { applyDelta, cageDelta, saveLocal, storeModel, urlFor } from './state.ts';
 import type { EditorParams, EditorState } from './state.ts';
 
 const DEFAULT_STATE: EditorState = {
@@ -39,6 +40,7 @@ export class Editor {
   readonly gizmo: Gizmo;
   readonly picking: Picking;
   readonly precompute: Precompute;
+  readonly edit: CageEdit;
   panel: Panel | null = null;
 
   models: ModelInfo[] = [];
@@ -53,6 +55,8 @@ export class Editor {
 
   needsRender = true;
   deformMs = 0;
+  /** The file task in progress (see `track`). */
+  private task: Promise<unknown> = Promise.resolve();
   private dirty = false;
   private inFlight = false;
   private frameTimes: number[] = [];
@@ -64,6 +68,7 @@ export class Editor {
     this.viewA = new View(ui.canvasA, this.camera, 0);
     this.gizmo = new Gizmo(this);
     this.picking = new Picking(this);
+    this.edit = new CageEdit(this);
     this.precompute = new Precompute(() => (this.needsRender = true));
     this.viewA.controls.addEventListener('change', () => (this.needsRender = true));
     this.viewA.controls.addEventListener('end', () => this.scheduleSave());
@@ -82,7 +87,7 @@ export class Editor {
       method: this.method,
       compare: this.compare,
       params: { ...this.params },
-      cage: this.model ? cageDelta(this.model.rest, this.cagePos) : [],
+      cage: this.model && !this.edit.active ? cageDelta(this.model.rest, this.cagePos) : [],
       camera: [c.x, c.y, c.z, t.x, t.y, t.z],
     };
   }
@@ -91,6 +96,23 @@ export class Editor {
   scheduleSave(): void {
     clearTimeout(this.saveTimer);
     this.saveTimer = window.setTimeout(() => this.saveNow(), 250);
+  }
+
+  /** Keeps an imported or edited model for the next visit (IndexedDB). */
+  persist(model: Model): void {
+    void storeModel({
+      id: model.id,
+      title: model.title,
+      meshPositions: model.mesh.positions,
+      meshFaces: model.mesh.faces,
+      meshObj: model.mesh.obj?.text.join('\n'),
+      cagePositions: model.rest,
+      cageFaces: model.cage.faces,
+      up: model.up,
+      cageName: model.origin.name,
+      cageFaceRecord: model.origin.faceRecord,
+      cageSource: model.source,
+    });
   }
 
   saveNow(): void {
@@ -103,48 +125,13 @@ export class Editor {
   // --- models and deformers ------------------------------------------------------------------
 
   /** Opens the state of the link or of the last visit (or the sample bar), then builds the panel. */
-  async start(): Promise<void> {
-    this.models = await loadModelIndex();
-    let state = DEFAULT_STATE;
-    const saved = stateFromUrl() ?? loadLocal();
-    if (saved) {
-      try {
-        state = decodeState(saved, DEFAULT_STATE);
-      } catch (e) {
-        notice(`The saved state was ignored: ${(e as Error).message}`);
-      }
-    }
-    let custom: Model | null = null;
-    if (state.model.startsWith('custom:')) {
-      const stored = await loadStoredModel(state.model);
-      if (stored) {
-        try {
-          custom = restoreModel(stored);
-        } catch (e) {
-          showError(e);
-        }
-      }
-    }
-    if (!custom && !this.models.some((m) => m.name === state.model)) {
-      if (state.model.startsWith('custom:')) {
-        notice(`The imported model '${state.model.slice(7)}' is kept only in the browser that imported it; showing the sample bar.`, 8000);
-      }
-      state = { ...state, model: 'bar', cage: [], camera: null };
-    }
-    Object.assign(this.params, state.params);
-    this.method = state.method;
-    this.compare = state.compare;
-    this.panel = new Panel(this);
-    if (custom) {
-      await this.setModel(custom, state);
-    } else {
-      const info = this.models.find((m) => m.name === state.model)!;
-      await this.setModel(await loadBuiltin(info), state);
-    }
+  start(): Promise<void> {
+    return startEditor(this, DEFAULT_STATE);
   }
 
   /** Replaces the model (its cage already validated), then computes what the views need. */
   async setModel(model: Model, state?: EditorState): Promise<void> {
+    this.edit.reset();
     this.precompute.reset();
     this.model?.cage.dispose();
     this.model = model;
@@ -155,6 +142,7 @@ export class Editor {
     this.viewA.setModel(meshGeometry(model.mesh), cageArrays);
     this.viewB?.setModel(meshGeometry(model.mesh), cageArrays);
     this.updateCageHelpers();
+    this.edit.checkPose();
     fitCamera(this, state?.camera ?? null);
     this.panel?.showModel();
     updateLabels(this);
@@ -170,7 +158,7 @@ export class Editor {
       return;
     }
     this.requestDeform();
-    await this.settled();
+    await this.calm();
     this.scheduleSave();
   }
 
@@ -190,7 +178,7 @@ export class Editor {
     updateLabels(this);
     this.requestDeform();
     this.scheduleSave();
-    await this.settled();
+    await this.calm();
   }
 
   /** Shows a second view with `method` beside the first (null: one view). */
@@ -221,7 +209,7 @@ export class Editor {
     updateLabels(this);
     this.requestDeform();
     this.scheduleSave();
-    await this.settled();
+    await this.calm();
   }
 
   // --- deformation and the frame loop --------------------------------------------------------
@@ -232,6 +220,10 @@ export class Editor {
 
   /** At most one deformation in flight, started from the animation frame loop. */
   private runDeform(): void {
+    if (this.edit.active) {
+      this.dirty = false; // the mesh stays at rest while the rest cage is edited
+      return;
+    }
     const a = this.precompute.get(this.method);
     if (!a || !this.viewA.target) return;
     const b = this.compare ? this.precompute.get(this.compare) : undefined;
@@ -279,23 +271,19 @@ export class Editor {
     frameCamera(this);
   }
 
-  /** Median wall time (ms) of `n` deformations of the current cage by the main pool, nothing drawn. */
-  async timeDeform(n: number): Promise<number> {
-    const pool = this.precompute.get(this.method);
-    if (!pool) return NaN;
-    const times: number[] = [];
-    const out = new Float32Array(3 * pool.count);
-    for (let i = 0; i < n; i++) {
-      const t0 = performance.now();
-      await pool.deform(this.cagePos, this.params, out);
-      times.push(performance.now() - t0);
-    }
-    times.sort((a, b) => a - b);
-    return times[Math.floor(times.length / 2)];
+  /** Resolves once the file task (import, pose, binding) has ended and the result is on screen. */
+  async settled(): Promise<void> {
+    await this.task;
+    await this.calm();
+  }
+
+  /** Runs a file task (import, pose, binding), shows its error, and lets `settled` wait for it. */
+  track(p: Promise<unknown>): void {
+    this.task = p.catch(showError);
   }
 
   /** Resolves once no precompute or deformation is pending and the result is on screen. */
-  settled(): Promise<void> {
+  calm(): Promise<void> {
     return new Promise((resolve) => {
       let calm = 0;
       const check = (): void => {
@@ -319,11 +307,14 @@ export class Editor {
   /** The cage moved (during an edit): redraw the cage now, the mesh at the next frame. */
   cageMoved(): void {
     this.updateCageHelpers();
-    this.requestDeform();
+    if (this.edit.active) this.edit.moved();
+    else this.requestDeform();
   }
 
   /** Ends an edit that started from `before`: one undo step, autosave. */
   commit(before: Float64Array): void {
+    if (this.edit.active) return this.edit.commit(before);
+    this.edit.checkPose();
     if (before.every((x, i) => x === this.cagePos[i])) return;
     this.history.push(before);
     this.gizmo.place();
@@ -339,12 +330,14 @@ export class Editor {
   }
 
   undo(): void {
+    if (this.edit.active) return this.edit.undo();
     const prev = this.history.undo(this.cagePos);
     if (!prev) return notice('Nothing to undo.', 1500);
     this.restore(prev);
   }
 
   redo(): void {
+    if (this.edit.active) return this.edit.redo();
     const next = this.history.redo(this.cagePos);
     if (!next) return notice('Nothing to redo.', 1500);
     this.restore(next);
@@ -353,6 +346,7 @@ export class Editor {
   private restore(cage: Float64Array): void {
     this.cagePos = cage;
     this.cageMoved();
+    this.edit.checkPose();
     this.gizmo.place();
     this.scheduleSave();
   }

@@ -1,85 +1,150 @@
-// Import and export: meshes and cages from the file picker or dropped anywhere on the page,
-// cage poses (JSON), and the deformed mesh as OBJ or GLB.
-import { writeObj } from '../../src/index.ts';
+// Import and export: a mesh with its cage (or an automatic or box cage) from the import dialog,
+// poses (a deformed cage as OBJ, or JSON) from the pose picker or dropped on the page, and the
+// deformed mesh (OBJ, GLB), the rest and the deformed cage (OBJ) and the pose (JSON) as downloads.
+// Files keep their own frame: a z-up file is turned y-up on import and back on export.
+import { objPositions, parseObj, SomiglianaError, writeObj } from '../../src/index.ts';
+import { autoCage, hasAutoCage } from './autocage.ts';
+import type { AutoCageOptions } from './autocage.ts';
+import { faceRecords } from './cagecheck.ts';
+import { frameAll } from './display.ts';
 import type { Editor } from './editor.ts';
 import { boxCage, ImportError, readMeshFile, writeGlb, writeMeshObj } from './io.ts';
-import { customModel } from './models.ts';
-import type { Model } from './models.ts';
+import type { MeshArrays } from './io.ts';
+import { customModel, fromUp, toUp } from './models.ts';
+import type { Model, UpAxis } from './models.ts';
 import { clearError, notice, showError, ui } from './page.ts';
-import { storeModel } from './state.ts';
 import { download } from '../common/page.ts';
+import { bindImportDialog, openImportDialog } from './importdialog.ts';
 
-/**
- * Imports dropped or picked files: cage poses (.json) apply to the current cage; one mesh gets a
- * box cage, a mesh and a cage (the file named *cage*, else the one with fewer vertices) go
- * together, and a cage alone replaces the current model's cage.
- */
-export async function importFiles(ed: Editor, files: File[]): Promise<void> {
-  clearError();
-  const poses = files.filter((f) => /\.json$/i.test(f.name));
-  const meshes = files.filter((f) => !/\.json$/i.test(f.name));
-  for (const f of poses) importPose(ed, f.name, await f.text());
-  if (meshes.length === 0) return;
-  if (meshes.length > 2) throw new ImportError('too-many-files', `drop one mesh, or a mesh and its cage (${meshes.length} files were given)`);
-  const read = await Promise.all(meshes.map((f) => readMeshFile(f)));
-  let model: Model;
-  if (meshes.length === 2) {
-    let cageAt = meshes.findIndex((f) => /cage/i.test(f.name));
-    if (cageAt < 0) cageAt = read[0].positions.length <= read[1].positions.length ? 0 : 1;
-    const meshAt = 1 - cageAt;
-    model = customModel(meshes[meshAt].name, read[meshAt], read[cageAt]);
-  } else if (/cage/i.test(meshes[0].name) && ed.model) {
-    model = customModel(ed.model.title, ed.model.mesh, read[0]);
-    model.id = ed.model.id.startsWith('custom:') ? ed.model.id : `custom:${ed.model.title}`;
-  } else {
-    model = customModel(meshes[0].name, read[0], boxCage(read[0].positions));
-    notice(`${meshes[0].name}: no cage given; a box cage was made around it. Drop a mesh and its cage together to use your own.`, 8000);
-  }
-  await ed.setModel(model);
-  void storeModel({
-    id: model.id,
-    title: model.title,
-    meshPositions: model.mesh.positions,
-    meshFaces: model.mesh.faces,
-    meshObj: model.mesh.obj?.text.join('\n'),
-    cagePositions: model.rest,
-    cageFaces: model.cage.faces,
-  });
+/** What the import dialog names: the mesh, its cage file (or how to make one) and the up axis. */
+export interface ImportChoice extends AutoCageOptions {
+  mesh: File;
+  cage: File | null;
+  up: UpAxis;
+  /** Without a cage file: the automatic cage or the box. */
+  kind: 'auto' | 'box';
 }
 
-/** Applies a cage pose `{ "vertices": [x0, y0, z0, …] }` (one undo step). */
-export function importPose(ed: Editor, name: string, text: string): void {
+const cancelled = (e: unknown): boolean => e instanceof SomiglianaError && e.code === 'cancelled';
+
+/** Reads the mesh and makes its model: with the cage file, else an automatic or box cage. Null when cancelled. */
+async function makeModel(c: ImportChoice): Promise<Model | null> {
+  const name = c.mesh.name;
+  const raw = await readMeshFile(c.mesh);
+  const mesh: MeshArrays = { ...raw, positions: fromUp(raw.positions, c.up) };
+  if (c.cage) {
+    const cage = await readMeshFile(c.cage);
+    const origin = { name: c.cage.name, faceRecord: cage.obj ? faceRecords(cage.obj.faces) : undefined };
+    return customModel(name, mesh, { positions: fromUp(cage.positions, c.up), faces: cage.faces }, { up: c.up, origin, source: { kind: 'file' } });
+  }
+  if (c.kind === 'auto' && hasAutoCage) {
+    const options = { faces: c.faces, offset: c.offset };
+    let cage: MeshArrays;
+    try {
+      cage = await autoCage(mesh, name, options);
+    } catch (e) {
+      if (cancelled(e)) return null;
+      throw e;
+    }
+    notice(`${name}: an automatic cage of ${cage.faces.length / 3} faces was made (Cage panel: face count and offset).`, 6000);
+    return customModel(name, mesh, cage, { up: c.up, origin: { name: `the automatic cage of ${name}` }, source: { kind: 'auto', ...options } });
+  }
+  notice(`${name}: no cage given; a box cage was made around it. Name a cage file in the import dialog to use your own.`, 8000);
+  return customModel(name, mesh, boxCage(mesh.positions), { up: c.up, origin: { name: `the box cage of ${name}` }, source: { kind: 'box' } });
+}
+
+/** Imports what the dialog names; the model replaces the current one (kept for the next visit). */
+export async function importModel(ed: Editor, c: ImportChoice): Promise<void> {
+  clearError();
+  const model = await makeModel(c);
+  if (!model) return notice('Automatic cage cancelled; the model is unchanged.', 4000);
+  await ed.setModel(model);
+  ed.persist(model);
+}
+
+/** Makes the automatic cage again with other options (the panel's sliders) and binds the mesh to it. */
+export async function rebuildAutoCage(ed: Editor, options: AutoCageOptions): Promise<void> {
+  const m = ed.model;
+  if (!m || m.source.kind !== 'auto' || ed.edit.active) return;
+  let cage: MeshArrays;
+  try {
+    cage = await autoCage(m.mesh, m.title, options);
+  } catch (e) {
+    if (cancelled(e)) return notice('Automatic cage cancelled; the cage is unchanged.', 4000);
+    throw e;
+  }
+  const model = customModel(m.title, m.mesh, cage, { up: m.up, origin: m.origin, source: { kind: 'auto', ...options } });
+  model.id = m.id;
+  await ed.setModel(model, { ...ed.state(), cage: [] });
+  ed.persist(model);
+}
+
+/** The vertices of a JSON pose: `{ "vertices": [x0, y0, z0, x1, …] }` (other fields are ignored). */
+function jsonPose(name: string, text: string): Float64Array {
   let data: { vertices?: unknown };
   try {
     data = JSON.parse(text) as { vertices?: unknown };
   } catch (e) {
     throw new ImportError('bad-json', `${name}: not valid JSON (${(e as Error).message})`);
   }
-  const v = data.vertices;
+  const v = data?.vertices;
   if (!Array.isArray(v) || !v.every((x) => typeof x === 'number' && Number.isFinite(x))) {
     throw new ImportError('bad-pose', `${name}: a cage pose needs "vertices": [x0, y0, z0, x1, …] (finite numbers)`);
   }
-  if (v.length !== ed.cagePos.length) {
-    throw new ImportError('vertex-count-mismatch', `${name}: the pose has ${v.length / 3} vertices, this cage has ${ed.cagePos.length / 3}`);
-  }
-  ed.setCage(Float64Array.from(v as number[]));
+  if (v.length % 3 !== 0) throw new ImportError('bad-pose', `${name}: "vertices" has ${v.length} numbers, not a multiple of 3`);
+  return Float64Array.from(v as number[]);
 }
 
-/** The deformed mesh of view A as OBJ text. */
+/**
+ * Applies a pose file (one undo step): a deformed cage as OBJ (the rest cage's vertices, same
+ * count and order) or JSON. The camera then frames the deformed model.
+ */
+export async function loadPose(ed: Editor, file: File): Promise<void> {
+  const m = ed.model;
+  if (!m) return;
+  if (ed.edit.active) throw new ImportError('cage-edit', `${file.name}: a pose moves the bound cage; bind the edited cage first`);
+  const text = await file.text();
+  let pose: Float64Array;
+  if (/\.json$/i.test(file.name)) pose = jsonPose(file.name, text);
+  else if (/\.obj$/i.test(file.name)) pose = objPositions(parseObj(text, file.name), 3);
+  else throw new ImportError('unsupported-format', `${file.name}: a pose is a deformed cage as OBJ, or JSON`);
+  const n = m.rest.length / 3;
+  if (pose.length !== m.rest.length) {
+    throw new ImportError(
+      'vertex-count-mismatch',
+      `${file.name}: the pose has ${pose.length / 3} vertices, the rest cage (${m.origin.name}) has ${n}; a pose lists the rest cage's vertices in the same order`,
+    );
+  }
+  ed.setCage(fromUp(pose, m.up));
+  await ed.calm();
+  frameAll(ed);
+  await ed.calm();
+}
+
+/** The deformed mesh of view A as OBJ text (in the file's frame). */
 export function exportObj(ed: Editor): string {
   const m = ed.model!;
   const pos = ed.viewA.target!.geometry.getAttribute('position').array as Float32Array;
-  return writeMeshObj(m.mesh, pos, (d, p) => writeObj(d, p), m.title);
+  return writeMeshObj(m.mesh, toUp(pos, m.up), (d, p) => writeObj(d, p), m.title);
 }
 
-/** The current cage pose, with the model, deformer and parameters, as JSON. */
+/** A cage as OBJ text (in the file's frame): the rest cage, or the current pose. */
+export function exportCage(ed: Editor, which: 'rest' | 'deformed'): string {
+  const m = ed.model!;
+  const editing = ed.edit.active;
+  const p = toUp(which === 'rest' && !editing ? m.rest : ed.cagePos, m.up);
+  const faces = editing ? ed.edit.faces : m.cage.faces;
+  const lines = [`# ${which === 'rest' || editing ? 'rest' : 'deformed'} cage of ${m.title}, written by the Somigliana editor (${p.length / 3} vertices, ${faces.length / 3} faces)`];
+  for (let i = 0; i < p.length; i += 3) lines.push(`v ${p[i]} ${p[i + 1]} ${p[i + 2]}`);
+  for (let f = 0; f < faces.length; f += 3) lines.push(`f ${faces[f] + 1} ${faces[f + 1] + 1} ${faces[f + 2] + 1}`);
+  return `${lines.join('\n')}\n`;
+}
+
+/** The current cage pose, with the model, deformer and parameters, as JSON (in the file's frame). */
 export function exportPose(ed: Editor): string {
   const m = ed.model!;
-  return JSON.stringify(
-    { model: m.id, method: ed.method, params: ed.params, vertices: Array.from(ed.cagePos), faces: Array.from(m.cage.faces) },
-    null,
-    1,
-  );
+  const vertices = Array.from(toUp(ed.cagePos, m.up));
+  return JSON.stringify({ model: m.id, method: ed.method, params: ed.params, vertices, faces: Array.from(m.cage.faces) }, null, 1);
 }
 
 function baseName(ed: Editor): string {
@@ -99,12 +164,17 @@ export function downloadPose(ed: Editor): void {
   download(`${baseName(ed)}-cage-pose.json`, exportPose(ed), 'application/json');
 }
 
-/** The file picker and drag-and-drop anywhere on the page. */
+export function downloadCage(ed: Editor, which: 'rest' | 'deformed'): void {
+  download(`${baseName(ed)}-${which}-cage.obj`, exportCage(ed, which), 'model/obj');
+}
+
+/** The pose picker, and drag-and-drop anywhere on the page: poses apply, meshes open the import dialog. */
 export function bindImport(ed: Editor): void {
-  ui.file.addEventListener('change', () => {
-    const files = Array.from(ui.file.files ?? []);
-    ui.file.value = '';
-    if (files.length) importFiles(ed, files).catch(showError);
+  bindImportDialog(ed);
+  ui.poseFile.addEventListener('change', () => {
+    const file = ui.poseFile.files?.[0];
+    ui.poseFile.value = '';
+    if (file) ed.track(loadPose(ed, file));
   });
   let depth = 0;
   window.addEventListener('dragenter', (ev) => {
@@ -122,6 +192,13 @@ export function bindImport(ed: Editor): void {
     depth = 0;
     ui.drop.hidden = true;
     const files = Array.from(ev.dataTransfer?.files ?? []);
-    if (files.length) importFiles(ed, files).catch(showError);
+    const poses = files.filter((f) => /\.json$/i.test(f.name));
+    const meshes = files.filter((f) => !/\.json$/i.test(f.name));
+    ed.track(
+      (async () => {
+        for (const f of poses) await loadPose(ed, f);
+        if (meshes.length) openImportDialog(meshes);
+      })(),
+    );
   });
 }

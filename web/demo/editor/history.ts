@@ -1,29 +1,32 @@
-// Undo and redo of cage edits: the editor pushes the cage as it was before each finished edit.
+// Undo and redo: the editor pushes what it held before each finished edit (the cage pose; in
+// cage edit mode, the rest cage with its faces).
 
-/** Undo/redo of cage poses: snapshots before each committed edit. */
-export class History {
-  private undoStack: Float64Array[] = [];
-  private redoStack: Float64Array[] = [];
+/** Undo/redo of snapshots taken before each committed edit; `copy` makes a snapshot independent. */
+export class History<T = Float64Array> {
+  private undoStack: T[] = [];
+  private redoStack: T[] = [];
   private limit = 200;
 
+  constructor(private readonly copy: (t: T) => T = (t) => (t as Float64Array).slice() as T) {}
+
   /** Records `before` as the state to go back to; clears redo. */
-  push(before: Float64Array): void {
-    this.undoStack.push(Float64Array.from(before));
+  push(before: T): void {
+    this.undoStack.push(this.copy(before));
     if (this.undoStack.length > this.limit) this.undoStack.shift();
     this.redoStack = [];
   }
 
-  undo(current: Float64Array): Float64Array | null {
+  undo(current: T): T | null {
     const prev = this.undoStack.pop();
     if (!prev) return null;
-    this.redoStack.push(Float64Array.from(current));
+    this.redoStack.push(this.copy(current));
     return prev;
   }
 
-  redo(current: Float64Array): Float64Array | null {
+  redo(current: T): T | null {
     const next = this.redoStack.pop();
     if (!next) return null;
-    this.undoStack.push(Float64Array.from(current));
+    this.undoStack.push(this.copy(current));
     return next;
   }
 

@@ -72,10 +72,10 @@ function collectScene(root: Object3D, file: string): MeshArrays {
 function checkFinite(m: MeshArrays, file: string): MeshArrays {
   const n = m.positions.length / 3;
   for (let i = 0; i < m.positions.length; i++) {
-    if (!Number.isFinite(m.positions[i])) throw new ImportError('non-finite', `${file}: vertex ${Math.floor(i / 3)} has a non-finite coordinate`);
+    if (!Number.isFinite(m.positions[i])) throw new ImportError('non-finite', `${file}: vertex ${Math.floor(i / 3) + 1} has a non-finite coordinate`);
   }
   for (let f = 0; f < m.faces.length; f++) {
-    if (m.faces[f] >= n) throw new ImportError('index-out-of-range', `${file}: face ${Math.floor(f / 3)} refers to vertex ${m.faces[f]} of ${n}`);
+    if (m.faces[f] >= n) throw new ImportError('index-out-of-range', `${file}: face ${Math.floor(f / 3) + 1} refers to vertex ${m.faces[f] + 1} of ${n} (numbered from 1)`);
   }
   return m;
 }

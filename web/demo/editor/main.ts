@@ -9,7 +9,8 @@ import type { Method } from '../../src/index.ts';
 import { Editor } from './editor.ts';
 import { exportObj } from './files.ts';
 import type { GizmoStep } from './gizmo.ts';
-import { showError } from './page.ts';
+import { Vector3 } from 'three';
+import { showError, ui } from './page.ts';
 import { urlFor } from './state.ts';
 
 /** What the browser tests read and drive; `ready` turns true once the first model is on screen. */
@@ -32,6 +33,15 @@ interface EditorHooks {
   cage(): number[];
   /** One gizmo drag of the current selection in one step (rotate or scale mode; see `Gizmo.apply`). */
   applyToSelection(step: GizmoStep): void;
+  /** The cage's faces (the edited ones in the cage edit mode) and the bound model's rest cage. */
+  cageFaces(): number[];
+  restCage(): number[];
+  readonly editing: boolean;
+  /** Cage faces drawn marked (red: invalid rest cage; amber: a pose's warning). */
+  readonly marked: number;
+  /** World points (flat xyz) in CSS pixels of view A, with the camera as drawn. */
+  project(points: number[]): { x: number; y: number }[];
+  camera(): { position: number[]; target: number[] };
 }
 
 declare global {
@@ -65,14 +75,49 @@ function hooks(editor: Editor): EditorHooks {
     exportObj: () => exportObj(editor),
     stateUrl: () => urlFor(editor.state()),
     settled: () => editor.settled(),
-    timeDeform: (n) => editor.timeDeform(n),
+    timeDeform: (n) => timeDeform(editor, n),
     pivotScreen: () => editor.gizmo.screen(),
     setMethod: (m) => editor.setMethod(m),
     select: (indices) => editor.setSelection(indices),
     selection: () => [...editor.selection],
     cage: () => Array.from(editor.cagePos),
     applyToSelection: (step) => editor.gizmo.apply(step),
+    cageFaces: () => Array.from(editor.edit.active ? editor.edit.faces : (editor.model?.cage.faces ?? [])),
+    restCage: () => Array.from(editor.model?.rest ?? []),
+    get editing() {
+      return editor.edit.active;
+    },
+    get marked() {
+      return editor.viewA.markedCount;
+    },
+    project: (points) => {
+      editor.frameCamera();
+      editor.camera.updateMatrixWorld();
+      const v = new Vector3();
+      const out: { x: number; y: number }[] = [];
+      for (let i = 0; i < points.length; i += 3) {
+        v.set(points[i], points[i + 1], points[i + 2]).project(editor.camera);
+        out.push({ x: ((v.x + 1) / 2) * ui.canvasA.clientWidth, y: ((1 - v.y) / 2) * ui.canvasA.clientHeight });
+      }
+      return out;
+    },
+    camera: () => ({ position: editor.camera.position.toArray(), target: editor.viewA.controls.target.toArray() }),
   };
+}
+
+/** Median wall time (ms) of `n` deformations of the current cage by the main pool, nothing drawn. */
+async function timeDeform(ed: Editor, n: number): Promise<number> {
+  const pool = ed.precompute.get(ed.method);
+  if (!pool) return NaN;
+  const times: number[] = [];
+  const out = new Float32Array(3 * pool.count);
+  for (let i = 0; i < n; i++) {
+    const t0 = performance.now();
+    await pool.deform(ed.cagePos, ed.params, out);
+    times.push(performance.now() - t0);
+  }
+  times.sort((a, b) => a - b);
+  return times[Math.floor(times.length / 2)];
 }
 
 async function main(): Promise<void> {

@@ -1,9 +1,17 @@
 // The editor's models: the sample models listed in /models/index.json, and imported ones,
 // each a mesh with its validated cage (and, for the samples, named cage poses).
 import { Cage, parseObj, objPositions, SomiglianaError } from '../../src/index.ts';
+import { checkCage, faceRecords, pointsOutside } from './cagecheck.ts';
+import type { CageOrigin } from './cagecheck.ts';
 import { ImportError, objToArrays } from './io.ts';
 import type { MeshArrays } from './io.ts';
 import type { StoredModel } from './state.ts';
+
+/** Where a model's cage came from: a file, the automatic cage (its face count and offset), the box, or an edit. */
+export type CageSource = { kind: 'file' } | { kind: 'auto'; faces: number; offset: number } | { kind: 'box' } | { kind: 'edited' };
+
+/** The file's up axis: a z-up file is turned on import (x, y, z) → (x, z, −y) so that its z points up, and back on export. */
+export type UpAxis = 'y' | 'z';
 
 /** A sample model as /models/index.json lists it (file names relative to /models/). */
 export interface ModelInfo {
@@ -22,6 +30,26 @@ export interface Model {
   cage: Cage;
   rest: Float64Array;
   poses: Record<string, Float64Array>;
+  up: UpAxis;
+  /** How error messages name the cage and number its faces. */
+  origin: CageOrigin;
+  source: CageSource;
+}
+
+/** A z-up file's positions in the editor's y-up frame (exact: a signed permutation). */
+export function fromUp(p: Float64Array, up: UpAxis): Float64Array {
+  if (up === 'y') return p;
+  const out = new Float64Array(p.length);
+  for (let i = 0; i < p.length; i += 3) out.set([p[i], p[i + 2], -p[i + 1]], i);
+  return out;
+}
+
+/** Editor positions back in the file's frame. */
+export function toUp(p: ArrayLike<number>, up: UpAxis): Float64Array {
+  const out = Float64Array.from(p);
+  if (up === 'y') return out;
+  for (let i = 0; i < out.length; i += 3) out.set([p[i], -p[i + 2], p[i + 1]], i);
+  return out;
 }
 
 async function fetchText(url: string): Promise<string> {
@@ -47,47 +75,42 @@ export async function loadBuiltin(info: ModelInfo): Promise<Model> {
   ]);
   const mesh = objToArrays(parseObj(meshText, info.mesh), info.mesh);
   const cageObj = objToArrays(parseObj(cageText, info.cage), info.cage);
-  const cage = Cage.mesh(cageObj.positions, cageObj.faces);
+  const origin = { name: info.cage, faceRecord: faceRecords(cageObj.obj!.faces) };
+  const cage = validCage(cageObj, origin);
   const poses: Record<string, Float64Array> = {};
   Object.keys(info.poses).forEach((name, k) => {
     const p = objPositions(parseObj(poseTexts[k], info.poses[name]), 3);
     if (p.length === cage.positions.length) poses[name] = p;
   });
-  return { id: info.name, title: info.name, mesh, cage, rest: Float64Array.from(cage.positions), poses };
+  return { id: info.name, title: info.name, mesh, cage, rest: Float64Array.from(cage.positions), poses, up: 'y', origin, source: { kind: 'file' } };
 }
 
-/** Validates a user's mesh and cage; throws a typed error naming what is wrong. */
-export function customModel(title: string, mesh: MeshArrays, cageArrays: MeshArrays): Model {
-  const cage = Cage.mesh(cageArrays.positions, cageArrays.faces);
-  try {
-    const inside = cage.inside(mesh.positions);
-    let outside = 0;
-    let first = -1;
-    for (let i = 0; i < inside.length; i++) {
-      if (!inside[i]) {
-        outside++;
-        if (first < 0) first = i;
-      }
-    }
-    if (outside > 0) {
-      const p = Array.from(mesh.positions.subarray(3 * first, 3 * first + 3), (x) => x.toPrecision(4)).join(', ');
-      throw new SomiglianaError(
-        'points-outside',
-        `${title}: ${outside} of ${inside.length} mesh vertices lie outside the cage (the first is vertex ${first}, at ${p}); the cage must enclose the whole mesh`,
-      );
-    }
-  } catch (e) {
+/** `Cage.mesh` of a cage, its error renumbered 1-based and naming the file (`origin`). */
+export function validCage(c: MeshArrays, origin: CageOrigin): Cage {
+  const r = checkCage(c.positions, c.faces, origin);
+  if ('problem' in r) throw new SomiglianaError(r.problem.code, r.problem.message);
+  return r.cage;
+}
+
+/** Validates a user's mesh and cage; throws a typed error naming the file and what is wrong (1-based numbers). */
+export function customModel(title: string, mesh: MeshArrays, cageArrays: MeshArrays, options: { up?: UpAxis; origin?: CageOrigin; source?: CageSource } = {}): Model {
+  const origin = options.origin ?? { name: cageArrays.obj ? 'the cage' : title, faceRecord: cageArrays.obj ? faceRecords(cageArrays.obj.faces) : undefined };
+  const cage = validCage(cageArrays, origin);
+  const outside = pointsOutside(cage, mesh, title);
+  if (outside) {
     cage.dispose();
-    throw e;
+    throw new SomiglianaError(outside.code, outside.message);
   }
-  return { id: `custom:${title}`, title, mesh, cage, rest: Float64Array.from(cage.positions), poses: {} };
+  const source = options.source ?? { kind: 'file' };
+  return { id: `custom:${title}`, title, mesh, cage, rest: Float64Array.from(cage.positions), poses: {}, up: options.up ?? 'y', origin, source };
 }
 
 /** An imported model kept by the autosave (validated again: the cage may come from an older version). */
 export function restoreModel(m: StoredModel): Model {
   const mesh: MeshArrays = { positions: m.meshPositions, faces: m.meshFaces };
   if (m.meshObj !== undefined) mesh.obj = parseObj(m.meshObj, m.title);
-  const model = customModel(m.title, mesh, { positions: m.cagePositions, faces: m.cageFaces });
+  const origin = { name: m.cageName ?? 'the cage', faceRecord: m.cageFaceRecord };
+  const model = customModel(m.title, mesh, { positions: m.cagePositions, faces: m.cageFaces }, { up: m.up ?? 'y', origin, source: m.cageSource ?? { kind: 'file' } });
   model.id = m.id;
   return model;
 }

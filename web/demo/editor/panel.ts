@@ -4,7 +4,10 @@ import GUI from 'lil-gui';
 import type { Controller } from 'lil-gui';
 import type { Method } from '../../src/index.ts';
 import type { Editor } from './editor.ts';
-import { downloadGlb, downloadObj, downloadPose } from './files.ts';
+import { AUTO_DEFAULTS, FACE_RANGE, OFFSET_RANGE } from './autocage.ts';
+import { frameAll, frameSelection, viewFrom } from './display.ts';
+import { downloadCage, downloadGlb, downloadObj, downloadPose, rebuildAutoCage } from './files.ts';
+import { openImportDialog } from './importdialog.ts';
 import type { GizmoMode } from './gizmo.ts';
 import { loadBuiltin } from './models.ts';
 import { notice, showError, ui } from './page.ts';
@@ -14,6 +17,9 @@ export class Panel {
   readonly gui: GUI;
   private controllers: Record<string, Controller> = {};
   private poseFolder: GUI;
+  private cageFolder: GUI;
+  private editFolder: GUI;
+  private auto = { ...AUTO_DEFAULTS };
   /** What the deformer controls show; synced with the editor's `method` and `compare` by `sync`. */
   private deformer = { method: 'somigliana' as Method, compare: 'off' as Method | 'off' };
   private choice = { model: 'bar', mode: 'translate' as GizmoMode };
@@ -35,7 +41,10 @@ export class Panel {
       redo: () => ed.redo(),
       selectAll: () => ed.selectAll(),
       clearSelection: () => ed.setSelection([]),
-      import: () => ui.file.click(),
+      import: () => openImportDialog(),
+      loadPose: () => ui.poseFile.click(),
+      exportRest: () => downloadCage(ed, 'rest'),
+      exportDeformed: () => downloadCage(ed, 'deformed'),
       exportObj: () => downloadObj(ed),
       exportGlb: () => downloadGlb(ed).catch(showError),
       exportPose: () => downloadPose(ed),
@@ -82,8 +91,44 @@ export class Panel {
     e.add(actions, 'clearSelection').name('clear selection (Esc)');
     e.close();
 
+    const v = gui.addFolder('View');
+    const views = {
+      all: () => frameAll(ed),
+      selection: () => frameSelection(ed),
+      front: () => viewFrom(ed, 'front'),
+      side: () => viewFrom(ed, 'side'),
+      top: () => viewFrom(ed, 'top'),
+    };
+    v.add(views, 'all').name('frame all (Home)');
+    v.add(views, 'selection').name('frame selection (F)');
+    v.add(views, 'front').name('front view (1)');
+    v.add(views, 'side').name('side view (3)');
+    v.add(views, 'top').name('top view (7)');
+
+    this.cageFolder = gui.addFolder('Cage');
+    const rebuild = (): void => ed.track(rebuildAutoCage(ed, { ...this.auto }));
+    this.controllers.faces = this.cageFolder.add(this.auto, 'faces', FACE_RANGE.min, FACE_RANGE.max, FACE_RANGE.step).name('automatic: faces').onFinishChange(rebuild);
+    this.controllers.offset = this.cageFolder.add(this.auto, 'offset', OFFSET_RANGE.min, OFFSET_RANGE.max, OFFSET_RANGE.step).name('automatic: offset').onFinishChange(rebuild);
+    const edit = {
+      enter: () => ed.edit.enter(),
+      bind: () => ed.track(ed.edit.bind()),
+      subdivide: () => ed.edit.subdivideSelection(),
+      collapse: () => ed.edit.collapseSelection(),
+      box: () => ed.edit.remake(),
+    };
+    this.controllers.enter = this.cageFolder.add(edit, 'enter').name('edit rest cage (Tab)');
+    this.editFolder = this.cageFolder.addFolder('Cage edit');
+    this.editFolder.add(edit, 'subdivide').name('subdivide selected faces');
+    this.editFolder.add(edit, 'collapse').name('collapse selected edge');
+    this.editFolder.add(edit, 'box').name('delete cage, make a box');
+    this.editFolder.add(edit, 'bind').name('bind (leave cage edit, Tab)');
+    this.editFolder.hide();
+
     const f = gui.addFolder('File');
     f.add(actions, 'import').name('import mesh / cage…');
+    f.add(actions, 'loadPose').name('load pose (OBJ / JSON)…');
+    f.add(actions, 'exportRest').name('export rest cage (OBJ)');
+    f.add(actions, 'exportDeformed').name('export deformed cage (OBJ)');
     f.add(actions, 'exportObj').name('export mesh (OBJ)');
     f.add(actions, 'exportGlb').name('export mesh (GLB)');
     f.add(actions, 'exportPose').name('export cage pose (JSON)');
@@ -112,6 +157,13 @@ export class Panel {
     this.controllers.compare.updateDisplay();
   }
 
+  /** Shows the cage edit actions while the rest cage is edited. */
+  showEditMode(on: boolean): void {
+    this.editFolder.show(on);
+    this.controllers.enter.show(!on);
+    if (on) this.cageFolder.open();
+  }
+
   showGizmoMode(mode: GizmoMode): void {
     this.choice.mode = mode;
     this.controllers.mode.updateDisplay();
@@ -129,6 +181,10 @@ export class Panel {
       this.onModelChoice();
     }
     this.controllers.model.updateDisplay();
+    const src = m.source;
+    if (src.kind === 'auto') Object.assign(this.auto, { faces: src.faces, offset: src.offset });
+    this.controllers.faces.show(src.kind === 'auto').updateDisplay();
+    this.controllers.offset.show(src.kind === 'auto').updateDisplay();
     for (const c of [...this.poseFolder.controllers]) c.destroy();
     const poses: Record<string, () => void> = {};
     for (const [name, p] of Object.entries(m.poses)) poses[name] = () => this.editor.setCage(p);

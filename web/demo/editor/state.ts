@@ -2,6 +2,7 @@
 // the URL (`#state=…`, base64url JSON), its autosave in localStorage, and the last imported
 // model kept in IndexedDB.
 import type { Bulging, Method } from '../../src/index.ts';
+import type { CageSource, UpAxis } from './models.ts';
 
 export interface EditorParams {
   nu: number;
@@ -126,6 +127,12 @@ export interface StoredModel {
   meshObj?: string;
   cagePositions: Float64Array;
   cageFaces: Uint32Array;
+  /** The file's up axis (the positions above are already turned y-up). */
+  up?: UpAxis;
+  /** How messages name the cage, and the OBJ face record of each triangle. */
+  cageName?: string;
+  cageFaceRecord?: Uint32Array;
+  cageSource?: CageSource;
 }
 
 const DB = 'somigliana-editor';

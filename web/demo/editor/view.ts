@@ -2,7 +2,11 @@
 // helper, a ground grid, lights). The side-by-side mode shows two views sharing one camera.
 import {
   Box3,
+  BufferAttribute,
+  BufferGeometry,
   Color,
+  DoubleSide,
+  MeshBasicMaterial,
   DirectionalLight,
   GridHelper,
   HemisphereLight,
@@ -14,7 +18,6 @@ import {
   Vector3,
   WebGLRenderer,
 } from 'three';
-import type { BufferGeometry } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { CageMeshDeformer, createCageHelper } from '../../src/three.ts';
 import type { CageHelper } from '../../src/three.ts';
@@ -32,6 +35,8 @@ export class View {
   target: CageMeshDeformer | null = null;
   mesh: Mesh | null = null;
   cage: CageHelper | null = null;
+  /** Cage faces drawn over everything: red for an invalid rest cage, amber for a warning. */
+  private marks: Mesh | null = null;
   private grid: GridHelper | null = null;
   private readonly material: MeshStandardMaterial;
 
@@ -59,8 +64,7 @@ export class View {
     this.target = new CageMeshDeformer(geometry);
     this.mesh = new Mesh(this.target.geometry, this.material);
     this.scene.add(this.mesh);
-    this.cage = createCageHelper(cage);
-    this.scene.add(this.cage);
+    this.setCage(cage);
     const box = new Box3().setFromArray(Array.from(cage.positions));
     const size = box.getSize(new Vector3());
     const extent = Math.max(size.x, size.z) * 2.2;
@@ -70,6 +74,47 @@ export class View {
     this.scene.add(this.grid);
   }
 
+  /** Replaces the cage helper (a cage of other faces: the cage edit mode). */
+  setCage(cage: CageArrays): void {
+    if (this.cage) {
+      this.scene.remove(this.cage);
+      this.cage.dispose();
+    }
+    this.cage = createCageHelper(cage);
+    this.scene.add(this.cage);
+    this.setMarks(cage.positions, cage.faces, []);
+  }
+
+  /** Draws the triangles `marked` of a cage in `colour` (none: nothing drawn). */
+  setMarks(positions: ArrayLike<number>, faces: ArrayLike<number>, marked: number[], colour = 0xe0202a): void {
+    if (this.marks) {
+      this.scene.remove(this.marks);
+      this.marks.geometry.dispose();
+      (this.marks.material as MeshBasicMaterial).dispose();
+      this.marks = null;
+    }
+    if (marked.length === 0) return;
+    const tri = new Float32Array(9 * marked.length);
+    marked.forEach((f, k) => {
+      for (let c = 0; c < 3; c++) {
+        const v = faces[3 * f + c];
+        tri.set([positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]], 9 * k + 3 * c);
+      }
+    });
+    const g = new BufferGeometry();
+    g.setAttribute('position', new BufferAttribute(tri, 3));
+    const m = new MeshBasicMaterial({ color: colour, transparent: true, opacity: 0.55, side: DoubleSide, depthTest: false });
+    this.marks = new Mesh(g, m);
+    this.marks.renderOrder = 9;
+    this.marks.name = 'cage-marks';
+    this.scene.add(this.marks);
+  }
+
+  /** How many cage faces are drawn marked. */
+  get markedCount(): number {
+    return this.marks ? (this.marks.geometry.getAttribute('position').count / 3) : 0;
+  }
+
   private clearModel(): void {
     if (this.mesh) this.scene.remove(this.mesh);
     this.target?.dispose();
@@ -77,6 +122,7 @@ export class View {
       this.scene.remove(this.cage);
       this.cage.dispose();
     }
+    this.setMarks([], [], []);
     if (this.grid) {
       this.scene.remove(this.grid);
       this.grid.geometry.dispose();

@@ -1,0 +1,49 @@
+// Opening the editor: the state of the link or of the last visit (an imported model comes back
+// from IndexedDB), else the sample bar; then the panel and the first model.
+import type { Editor } from './editor.ts';
+import { loadBuiltin, loadModelIndex, restoreModel } from './models.ts';
+import type { Model } from './models.ts';
+import { notice, showError } from './page.ts';
+import { Panel } from './panel.ts';
+import { decodeState, loadLocal, loadStoredModel, stateFromUrl } from './state.ts';
+import type { EditorState } from './state.ts';
+
+export async function startEditor(ed: Editor, defaults: EditorState): Promise<void> {
+  ed.models = await loadModelIndex();
+  let state = defaults;
+  const saved = stateFromUrl() ?? loadLocal();
+  if (saved) {
+    try {
+      state = decodeState(saved, defaults);
+    } catch (e) {
+      notice(`The saved state was ignored: ${(e as Error).message}`);
+    }
+  }
+  let custom: Model | null = null;
+  if (state.model.startsWith('custom:')) {
+    const stored = await loadStoredModel(state.model);
+    if (stored) {
+      try {
+        custom = restoreModel(stored);
+      } catch (e) {
+        showError(e);
+      }
+    }
+  }
+  if (!custom && !ed.models.some((m) => m.name === state.model)) {
+    if (state.model.startsWith('custom:')) {
+      notice(`The imported model '${state.model.slice(7)}' is kept only in the browser that imported it; showing the sample bar.`, 8000);
+    }
+    state = { ...state, model: 'bar', cage: [], camera: null };
+  }
+  Object.assign(ed.params, state.params);
+  ed.method = state.method;
+  ed.compare = state.compare;
+  ed.panel = new Panel(ed);
+  if (custom) {
+    await ed.setModel(custom, state);
+  } else {
+    const info = ed.models.find((m) => m.name === state.model)!;
+    await ed.setModel(await loadBuiltin(info), state);
+  }
+}
