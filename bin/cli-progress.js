@@ -33,9 +33,10 @@ export class Progress {
     const tail = final
       ? `${done}/${this.total} points · ${rate(r)} points/s · ${clock(s)}`
       : `${done}/${this.total} points · ${rate(r)} points/s · ${clock(r > 0 ? (this.total - done) / r : NaN)} left`;
-    // 24 marks, fewer on a narrow terminal, so that the line fits.
+    // 24 marks, fewer on a narrow terminal so that the line fits, none on a very narrow one.
     const cols = this.tty ? this.stream.columns || 80 : Infinity;
-    const width = Math.max(8, Math.min(24, cols - 1 - 'somigliana: [] '.length - tail.length));
+    const width = Math.min(24, cols - 1 - 'somigliana: [] '.length - tail.length);
+    if (width < 8) return `somigliana: ${tail}`;
     const full = this.total > 0 ? Math.round((width * done) / this.total) : width;
     return `somigliana: [${'#'.repeat(full)}${'.'.repeat(width - full)}] ${tail}`;
   }

@@ -321,3 +321,59 @@ describe('bad --threads, --chunk, --range and --out values: one line, exit statu
     expect(s.err).toMatch(/gives the same file y_bar\.pose-bend\.obj for bar\.pose-bend\.obj and bar\.pose-bend\.obj/);
   });
 });
+
+describe('the progress bar on a terminal', () => {
+  /** A stand-in for process.stderr on a terminal of `columns` columns, recording what is written. */
+  const terminal = (columns: number) => ({ isTTY: true, columns, text: '', write(s: string) { this.text += s; } });
+  const load = async () => (await import(join(import.meta.dirname, '..', 'bin', 'cli-progress.js'))) as {
+    Progress: new (total: number, mode: string, stream: unknown) => { t0: number; last: number; update(done: number): void; finish(): void };
+  };
+
+  it('stays silent during the first second, then redraws one line in place that fits the terminal, and ends it', async () => {
+    const { Progress } = await load();
+    const tty = terminal(72);
+    const p = new Progress(1000, 'auto', tty);
+    p.update(100);
+    expect(tty.text).toBe('');
+    p.t0 -= 2000; // as if the run had started two seconds ago
+    p.update(500);
+    expect(tty.text.startsWith('\r')).toBe(true);
+    expect(tty.text).toMatch(/^\rsomigliana: \[#+\.+\] 500\/1000 points · [\d.]+ points\/s · 0:0\d left/);
+    expect(tty.text.slice(1).length).toBeLessThan(72);
+    p.last -= 1000;
+    p.update(1000);
+    p.finish();
+    const frames = tty.text.split('\r').filter(Boolean);
+    expect(frames).toHaveLength(3);
+    expect(frames[2]).toMatch(/^somigliana: \[#+\] 1000\/1000 points · [\d.]+ points\/s · 0:0\d\s*\n$/);
+    // A narrow terminal: no bar, the figures still whole.
+    const narrow = terminal(60);
+    const q = new Progress(1000, 'auto', narrow);
+    q.t0 -= 2000;
+    q.update(500);
+    expect(narrow.text).toMatch(/^\rsomigliana: 500\/1000 points · [\d.]+ points\/s · 0:0\d left\s*$/);
+    expect(narrow.text.slice(1).length).toBeLessThan(60);
+  });
+
+  it('a quick run draws nothing; off when stderr is not a terminal, unless asked', async () => {
+    const { Progress } = await load();
+    const quick = terminal(80);
+    const p = new Progress(10, 'auto', quick);
+    p.update(10);
+    p.finish();
+    expect(quick.text).toBe('');
+    const pipe = { ...terminal(80), isTTY: false };
+    const q = new Progress(10, 'auto', pipe);
+    q.t0 -= 5000;
+    q.update(5);
+    q.finish();
+    expect(pipe.text).toBe('');
+    const asked = { ...terminal(80), isTTY: false };
+    const r = new Progress(10, 'on', asked);
+    r.t0 -= 5000;
+    r.update(5);
+    r.finish();
+    expect(asked.text.split('\n').filter(Boolean)).toHaveLength(2);
+    expect(asked.text).not.toContain('\r');
+  });
+});
