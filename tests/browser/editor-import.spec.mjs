@@ -486,6 +486,27 @@ test('editor: an invalid cage edit is drawn red with 1-based numbers and blocks 
   assert(Math.abs((await checksum()) - sum) > 1e-3, 'the mesh does not follow the new box cage');
 });
 
+test('editor: two dropped files open the dialog with the larger as the mesh; swap exchanges them', async () => {
+  const dataTransfer = await page.evaluateHandle(() => new DataTransfer());
+  await dataTransfer.evaluate((dt, [mesh, cage]) => {
+    dt.items.add(new File([cage], 'b.obj', { type: 'text/plain' }));
+    dt.items.add(new File([mesh], 'a.obj', { type: 'text/plain' }));
+  }, [toObj(body.positions, body.faces), toObj(cube, cubeQuads)]);
+  await page.dispatchEvent('#view', 'dragenter', { dataTransfer });
+  await page.dispatchEvent('#view', 'drop', { dataTransfer });
+  await page.locator('#import-dialog').waitFor({ state: 'visible', timeout: 10_000 });
+  const names = () => page.evaluate(() => ['import-mesh', 'import-cage'].map((id) => document.getElementById(id).files[0]?.name ?? null));
+  assert(JSON.stringify(await names()) === '["a.obj","b.obj"]', `the dialog names ${JSON.stringify(await names())}`);
+  await page.locator('#import-swap').click();
+  assert(JSON.stringify(await names()) === '["b.obj","a.obj"]', `after swap the dialog names ${JSON.stringify(await names())}`);
+  await page.locator('#import-swap').click();
+  await page.locator('#import-up').selectOption('z');
+  await page.locator('#import-ok').click();
+  await waitModel('custom:a.obj');
+  const rest = await hook(() => window.__editor.restCage());
+  assert(rest.length === cube.length, `the cage of a.obj has ${rest.length / 3} vertices, b.obj has ${cube.length / 3}`);
+});
+
 test('editor: no console errors or page errors during the whole run', async () => {
   assert(errors.length === 0, errors.join('\n'));
 });

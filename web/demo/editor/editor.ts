@@ -299,8 +299,10 @@ export class Editor {
   // --- cage editing, undo and selection ------------------------------------------------------
 
   private updateCageHelpers(): void {
-    this.viewA.cage?.setPositions(this.cagePos);
-    this.viewB?.cage?.setPositions(this.cagePos);
+    for (const v of [this.viewA, this.viewB]) {
+      v?.cage?.setPositions(this.cagePos);
+      v?.moveMarks(this.cagePos);
+    }
     this.needsRender = true;
   }
 

@@ -2,9 +2,10 @@
 // gizmo mode, import and export. The panel shows what the editor holds; `sync` refreshes it.
 import GUI from 'lil-gui';
 import type { Controller } from 'lil-gui';
+import { SomiglianaError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import type { Editor } from './editor.ts';
-import { AUTO_DEFAULTS, FACE_RANGE, OFFSET_RANGE } from './autocage.ts';
+import { AUTO_DEFAULTS, autoCage, FACE_RANGE, hasAutoCage, OFFSET_RANGE } from './autocage.ts';
 import { frameAll, frameSelection, viewFrom } from './display.ts';
 import { downloadCage, downloadGlb, downloadObj, downloadPose, rebuildAutoCage } from './files.ts';
 import { openImportDialog } from './importdialog.ts';
@@ -12,6 +13,11 @@ import type { GizmoMode } from './gizmo.ts';
 import { loadBuiltin } from './models.ts';
 import { notice, showError, ui } from './page.ts';
 import { urlFor } from './state.ts';
+
+/** A cancelled automatic cage leaves things as they were; other errors go on. */
+function ignoreCancel(e: unknown): void {
+  if (!(e instanceof SomiglianaError && e.code === 'cancelled')) throw e;
+}
 
 export class Panel {
   readonly gui: GUI;
@@ -115,12 +121,14 @@ export class Panel {
       subdivide: () => ed.edit.subdivideSelection(),
       collapse: () => ed.edit.collapseSelection(),
       box: () => ed.edit.remake(),
+      auto: () => ed.track(autoCage(ed.model!.mesh, ed.model!.title, { ...this.auto }).then((c) => ed.edit.remake(c), ignoreCancel)),
     };
     this.controllers.enter = this.cageFolder.add(edit, 'enter').name('edit rest cage (Tab)');
     this.editFolder = this.cageFolder.addFolder('Cage edit');
     this.editFolder.add(edit, 'subdivide').name('subdivide selected faces');
     this.editFolder.add(edit, 'collapse').name('collapse selected edge');
     this.editFolder.add(edit, 'box').name('delete cage, make a box');
+    if (hasAutoCage) this.editFolder.add(edit, 'auto').name('delete cage, make an automatic one');
     this.editFolder.add(edit, 'bind').name('bind (leave cage edit, Tab)');
     this.editFolder.hide();
 
@@ -159,9 +167,17 @@ export class Panel {
 
   /** Shows the cage edit actions while the rest cage is edited. */
   showEditMode(on: boolean): void {
+    this.showAutoSliders(on);
     this.editFolder.show(on);
     this.controllers.enter.show(!on);
     if (on) this.cageFolder.open();
+  }
+
+  /** The automatic cage's sliders: for a model with an automatic cage (they rebuild it), and in the cage edit mode. */
+  private showAutoSliders(editing: boolean): void {
+    const on = hasAutoCage && (editing || this.editor.model?.source.kind === 'auto');
+    this.controllers.faces.show(on).updateDisplay();
+    this.controllers.offset.show(on).updateDisplay();
   }
 
   showGizmoMode(mode: GizmoMode): void {
@@ -183,8 +199,7 @@ export class Panel {
     this.controllers.model.updateDisplay();
     const src = m.source;
     if (src.kind === 'auto') Object.assign(this.auto, { faces: src.faces, offset: src.offset });
-    this.controllers.faces.show(src.kind === 'auto').updateDisplay();
-    this.controllers.offset.show(src.kind === 'auto').updateDisplay();
+    this.showAutoSliders(false);
     for (const c of [...this.poseFolder.controllers]) c.destroy();
     const poses: Record<string, () => void> = {};
     for (const [name, p] of Object.entries(m.poses)) poses[name] = () => this.editor.setCage(p);

@@ -37,6 +37,7 @@ export class View {
   cage: CageHelper | null = null;
   /** Cage faces drawn over everything: red for an invalid rest cage, amber for a warning. */
   private marks: Mesh | null = null;
+  private marked: { faces: ArrayLike<number>; list: number[]; colour: number } | null = null;
   private grid: GridHelper | null = null;
   private readonly material: MeshStandardMaterial;
 
@@ -87,6 +88,7 @@ export class View {
 
   /** Draws the triangles `marked` of a cage in `colour` (none: nothing drawn). */
   setMarks(positions: ArrayLike<number>, faces: ArrayLike<number>, marked: number[], colour = 0xe0202a): void {
+    this.marked = marked.length ? { faces, list: marked, colour } : null;
     if (this.marks) {
       this.scene.remove(this.marks);
       this.marks.geometry.dispose();
@@ -108,6 +110,12 @@ export class View {
     this.marks.renderOrder = 9;
     this.marks.name = 'cage-marks';
     this.scene.add(this.marks);
+  }
+
+  /** The marked faces follow the cage's vertices. */
+  moveMarks(positions: ArrayLike<number>): void {
+    const m = this.marked;
+    if (m) this.setMarks(positions, m.faces, m.list, m.colour);
   }
 
   /** How many cage faces are drawn marked. */
