@@ -3,7 +3,8 @@
 // (speed-up and peak memory), and on 1 000 000 points generated inside the bar's cage (peak
 // memory). The peak memory is the CLI's own figure (`maxRSSBytes` of its --json output: the
 // process's maximum resident set, worker threads included).
-import { execFileSync } from 'node:child_process';
+import { execFile, execFileSync } from 'node:child_process';
+import { promisify } from 'node:util';
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { availableParallelism, tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
@@ -66,6 +67,17 @@ function cli(root, args) {
   return { ...JSON.parse(out), processMs: performance.now() - t0 };
 }
 
+/** The same, `count` copies at once (each with its own `--out`). */
+async function cliTogether(root, count, args, out) {
+  const run = promisify(execFile);
+  const outs = await Promise.all(
+    Array.from({ length: count }, (_, i) =>
+      run(process.execPath, [join(root, 'bin', 'somigliana.js'), 'deform', ...args, '--out', `${out}${i}.obj`, '--json', '--quiet'], { encoding: 'utf8', maxBuffer: 1 << 24 }),
+    ),
+  );
+  return outs.map((o) => JSON.parse(o.stdout));
+}
+
 /** The CLI benchmark; `say` prints a line of the text report. Returns the figures. */
 export async function benchCli({ root, lib, say, quick }) {
   const results = { cores: availableParallelism() };
@@ -79,14 +91,18 @@ export async function benchCli({ root, lib, say, quick }) {
       const rounds = quick ? 1 : 3;
       const runs = [];
       // 1 thread and every core alternate round by round (this shared machine's speed drifts).
+      // Each round also runs `all` one-thread copies at once: the speed-up of independent
+      // processes, the most that the machine gives at that moment.
       for (let r = 0; r < rounds; r++) {
         const one = cli(root, [...base, '--threads', '1', '--out', join(dir, 'h1.obj')]);
         const many = cli(root, [...base, '--threads', String(all), '--out', join(dir, 'hn.obj')]);
-        runs.push({ one, many });
+        const copies = await cliTogether(root, all, [...base, '--threads', '1'], join(dir, 'copy'));
+        runs.push({ one, many, ceiling: (all * one.wallMs) / Math.max(...copies.map((c) => c.wallMs)) });
       }
       const same = readFileSync(join(dir, 'h1.obj')).equals(readFileSync(join(dir, 'hn.obj')));
       const ratios = runs.map((r) => r.one.wallMs / r.many.wallMs);
       const speedup = median(ratios);
+      const ceilings = runs.map((r) => r.ceiling);
       results.horse = {
         points: runs[0].one.points,
         threads: runs[0].many.threads,
@@ -94,6 +110,7 @@ export async function benchCli({ root, lib, say, quick }) {
         oneThreadMs: Math.min(...runs.map((r) => r.one.wallMs)),
         allThreadsMs: Math.min(...runs.map((r) => r.many.wallMs)),
         speedup: { value: speedup, target: TARGET_SPEEDUP, spread: [Math.min(...ratios), Math.max(...ratios)] },
+        independentCopiesSpeedup: { value: median(ceilings), spread: [Math.min(...ceilings), Math.max(...ceilings)] },
         maxRSSBytes: { oneThread: Math.max(...runs.map((r) => r.one.maxRSSBytes)), allThreads: Math.max(...runs.map((r) => r.many.maxRSSBytes)) },
         cpuMs: { oneThread: Math.min(...runs.map((r) => r.one.cpuMs)), allThreads: Math.min(...runs.map((r) => r.many.cpuMs)) },
         wholeMatrixBytes: runs[0].one.storedBytes,
@@ -108,6 +125,7 @@ export async function benchCli({ root, lib, say, quick }) {
       say(
         `speed-up ${speedup.toFixed(2)} (rounds ${ratios.map((x) => x.toFixed(2)).join(', ')})   target ≥ ${TARGET_SPEEDUP} on 2 cores ${speedup >= TARGET_SPEEDUP ? 'ok' : 'MISSED'}${all !== 2 ? ` (this machine has ${all})` : ''}; outputs identical: ${same ? 'yes' : 'NO'}`,
       );
+      say(`${all} independent one-thread runs at once, against one alone: ${median(ceilings).toFixed(2)} (rounds ${ceilings.map((x) => x.toFixed(2)).join(', ')}), what the machine allowed`);
     } else {
       say('\n(../shared/data/horse not found: the CLI horse case is skipped)');
     }
