@@ -110,6 +110,18 @@ test('teach: the page loads, draws three panels and sets __teach.ready with no c
   assert(await page.locator('#intro').isVisible(), 'the intro button does not bring the first screen back');
   await page.keyboard.press('Escape');
   assert(await page.locator('#intro').isHidden(), 'Esc does not close the first screen');
+  // Its "show me" pulls a corner (one undoable edit) so that the three panels differ.
+  const rest = await T(() => window.__teach.deformed);
+  const s0 = await sums();
+  await page.click('#intro-open');
+  await page.click('#intro-demo');
+  await settle();
+  assert(await page.locator('#intro').isHidden(), '“show me” left the first screen open');
+  const s1 = await sums();
+  assert(!close(await T(() => window.__teach.deformed), rest) && METHODS.every((m) => Math.abs(s1[m] - s0[m]) > 1e-3), '“show me” did not deform the cage');
+  await page.keyboard.press('Control+z');
+  await settle();
+  assert(close(await T(() => window.__teach.deformed), rest), 'the demonstration is not undone by Ctrl+Z');
   const help = (await page.locator('#help').textContent()) ?? '';
   for (const w of ['drag', 'click', 'double-click', 'Shift-click', 'right-click', 'Esc', 'Ctrl+Z', 'Ctrl+Y']) assert(help.includes(w), `the help does not list '${w}'`);
   assert((await page.getAttribute('#editor-link', 'href')) === 'index.html', 'no link back to the editor');

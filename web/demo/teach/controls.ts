@@ -141,6 +141,10 @@ export function bindControls(app: Teach): void {
   });
   ui.introOpen.addEventListener('click', () => openIntro());
   ui.introClose.addEventListener('click', () => closeIntro());
+  ui.introDemo.addEventListener('click', () => {
+    closeIntro();
+    demoPull(app);
+  });
   ui.intro.addEventListener('click', (ev) => {
     if (ev.target === ui.intro) closeIntro();
   });
@@ -193,4 +197,16 @@ export function showTab(app: Teach, m: Method): void {
   ui.panels.dataset.tab = m;
   for (const b of ui.panelTabs.querySelectorAll<HTMLButtonElement>('button[data-panel]')) b.setAttribute('aria-selected', String(b.dataset.panel === m));
   app.resize();
+}
+
+/** The first screen's demonstration: the highest cage vertex pulled up and aside (one undoable edit). */
+function demoPull(app: Teach): void {
+  if (!app.validation.ok) return;
+  if (app.mode !== 'deform') app.setMode('deform');
+  let top = 0;
+  for (let i = 1; i < app.deformed.length / 2; i++) if (app.deformed[2 * i + 1] > app.deformed[2 * top + 1]) top = i;
+  app.deformed[2 * top] += 0.35;
+  app.deformed[2 * top + 1] += 0.22;
+  app.deform();
+  app.commit();
 }

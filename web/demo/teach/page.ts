@@ -33,6 +33,7 @@ export const ui = {
   introOpen: el('intro-open', HTMLButtonElement),
   intro: el('intro', HTMLDivElement),
   introClose: el('intro-close', HTMLButtonElement),
+  introDemo: el('intro-demo', HTMLButtonElement),
   ctxMenu: el('ctx-menu', HTMLDivElement),
   panels: el('panels', HTMLElement),
   panelTabs: el('panel-tabs', HTMLDivElement),

@@ -188,5 +188,8 @@ export function drawPanel(p: Painter, v: View, s: Scene, d: PanelData, isSomigli
 
 function drawTitle(p: Painter, d: PanelData, line: string): void {
   p.text(12, 22, d.title, { colour: COLOURS.ink, size: 15, bold: true, halo: true });
-  p.text(12, 40, line, { colour: COLOURS.muted, size: 11, halo: true });
+  // A narrow panel keeps the readout's first parts whole rather than cutting the line.
+  const parts = line.split(' · ');
+  while (parts.length > 1 && p.measure(parts.join(' · '), 11) > p.width - 24) parts.pop();
+  p.text(12, 40, parts.join(' · '), { colour: COLOURS.muted, size: 11, halo: true });
 }
