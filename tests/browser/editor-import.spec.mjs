@@ -486,6 +486,62 @@ test('editor: an invalid cage edit is drawn red with 1-based numbers and blocks 
   assert(Math.abs((await checksum()) - sum) > 1e-3, 'the mesh does not follow the new box cage');
 });
 
+test('editor: subdivide keeps any cage closed and its surface; collapse removes one vertex and two faces', async () => {
+  // The editor's own functions (the page's module), on a sphere cage with seeded random selections.
+  const sphere = octasphere(1, 1, [0, 0, 0]);
+  const faces = sphere.faces.flat();
+  const area = (p, f) => {
+    let a = 0;
+    for (let t = 0; t < f.length; t += 3) {
+      const [u, v, w] = [0, 1, 2].map((c) => p.slice(3 * f[t + c], 3 * f[t + c] + 3));
+      const e1 = v.map((x, k) => x - u[k]);
+      const e2 = w.map((x, k) => x - u[k]);
+      a += Math.hypot(e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]) / 2;
+    }
+    return a;
+  };
+  let seed = 7;
+  const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+  const nv = sphere.positions.length / 3;
+  const cases = Array.from({ length: 12 }, () => Array.from({ length: nv }, (_, i) => i).filter(() => random() < 0.45));
+  const results = await page.evaluate(
+    async ({ positions, faces, cases }) => {
+      const { subdivide, collapse } = await import('/editor/cageedit.ts');
+      const p = Float64Array.from(positions);
+      const f = Uint32Array.from(faces);
+      const sub = cases.map((sel) => {
+        const r = subdivide(p, f, new Set(sel));
+        return r && { positions: Array.from(r.positions), faces: Array.from(r.faces) };
+      });
+      const col = [];
+      for (let t = 0; t < f.length; t += 9) {
+        const r = collapse(p, f, Math.min(f[t], f[t + 1]), Math.max(f[t], f[t + 1]));
+        col.push(r && { positions: Array.from(r.positions), faces: Array.from(r.faces) });
+      }
+      return { sub, col, none: collapse(p, f, 0, 1) };
+    },
+    { positions: sphere.positions, faces, cases },
+  );
+  let subdivided = 0;
+  results.sub.forEach((r, k) => {
+    const sel = new Set(cases[k]);
+    const chosen = sphere.faces.filter((t) => t.every((v) => sel.has(v)));
+    if (chosen.length === 0) return assert(r === null, `case ${k}: no face selected, yet a result`);
+    subdivided++;
+    const edges = new Set(chosen.flatMap((t) => t.map((a, i) => [a, t[(i + 1) % 3]].sort((x, y) => x - y).join(','))));
+    assert(r.positions.length / 3 === nv + edges.size, `case ${k}: ${r.positions.length / 3} vertices, ${nv} + ${edges.size} split edges expected`);
+    const err = libraryCageError(r.positions, r.faces);
+    assert(err === null, `case ${k}: the subdivided cage is invalid: ${err?.message}`);
+    assert(Math.abs(area(r.positions, r.faces) - area(sphere.positions, faces)) < 1e-9, `case ${k}: the surface area changed`);
+  });
+  assert(subdivided >= 6, `only ${subdivided} of the random cases selected a face`);
+  for (const r of results.col) {
+    assert(r && r.positions.length / 3 === nv - 1 && r.faces.length / 3 === sphere.faces.length - 2, `a collapse gave ${r?.positions.length / 3} vertices, ${r?.faces.length / 3} faces`);
+    assert(libraryCageError(r.positions, r.faces) === null, 'collapsing an edge of the sphere cage made it invalid');
+  }
+  assert(results.none === null || sphere.faces.some((t) => t.includes(0) && t.includes(1)), 'a collapse of two vertices without an edge gave a result');
+});
+
 test('editor: two dropped files open the dialog with the larger as the mesh; swap exchanges them', async () => {
   const dataTransfer = await page.evaluateHandle(() => new DataTransfer());
   await dataTransfer.evaluate((dt, [mesh, cage]) => {

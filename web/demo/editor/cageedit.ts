@@ -23,12 +23,12 @@ interface Snapshot {
 
 const AMBER = 0xf0a020;
 
-/** Vertex `a` of each edge key `min,max`. */
+/** The key of the undirected edge a–b. */
 const edgeKey = (a: number, b: number): string => (a < b ? `${a},${b}` : `${b},${a}`);
 
 /**
  * The selected faces (all three vertices selected) split in four at their edge midpoints; a
- * neighbour sharing a split edge is split in two or three so that the cage stays closed.
+ * neighbour sharing a split edge is split in two so that the cage stays closed.
  * Returns the new cage and the selection with the new vertices, or null when no face is selected.
  */
 export function subdivide(positions: Float64Array, faces: Uint32Array, selected: Set<number>): (Snapshot & { selection: number[] }) | null {
@@ -62,13 +62,12 @@ export function subdivide(positions: Float64Array, faces: Uint32Array, selected:
     if (n === 0) out.push(...v);
     else if (n === 3) out.push(v[0], m[0], m[2], m[0], v[1], m[1], m[2], m[1], v[2], m[0], m[1], m[2]);
     else {
-      // Rotate so that edge 0 (v0–v1) is the split one (n = 1) or edge 2 (v2–v0) the unsplit one (n = 2).
+      // One split edge (two would put all three vertices in the selection, and the face with
+      // them): rotate it to v0–v1 and cut the face in two.
       let r = 0;
-      while (n === 1 ? m[r] < 0 : m[(r + 2) % 3] >= 0) r++;
+      while (m[r] < 0) r++;
       const [p, q, s] = [v[r], v[(r + 1) % 3], v[(r + 2) % 3]];
-      const [pq, qs] = [m[r], m[(r + 1) % 3]];
-      if (n === 1) out.push(p, pq, s, pq, q, s);
-      else out.push(pq, q, qs, p, pq, qs, p, qs, s);
+      out.push(p, m[r], s, m[r], q, s);
     }
   }
   return { positions: Float64Array.from(pos), faces: Uint32Array.from(out), selection: [...selected, ...mid.values()] };

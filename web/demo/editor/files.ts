@@ -58,6 +58,7 @@ export async function importModel(ed: Editor, c: ImportChoice): Promise<void> {
   clearError();
   const model = await makeModel(c);
   if (!model) return notice('Automatic cage cancelled; the model is unchanged.', 4000);
+  if (model.cage.reoriented) notice(`${model.origin.name}: ${model.cage.warnings.join('; ')}.`, 8000);
   await ed.setModel(model);
   ed.persist(model);
 }
