@@ -34,7 +34,12 @@ export class LineReader {
   }
 
   fill() {
-    const n = readSync(this.fd, this.buf, 0, BLOCK, null);
+    let n;
+    try {
+      n = readSync(this.fd, this.buf, 0, BLOCK, null);
+    } catch (e) {
+      throw new Error(`${this.path}: cannot read (${e.code ?? e.message})`);
+    }
     if (n === 0) {
       this.eof = true;
       // The last line (empty when the file ends with a newline) keeps a lone '\r', as split does.
