@@ -385,10 +385,12 @@ test('teach: at 1280 px every step formula fits; step 4 labels never overlap (st
     if (preset === 'person') await dragVertex(4, 30, -20);
     const { shown, total } = await T(() => window.__teach.labels());
     assert(total === (await T(() => window.__teach.vertexCount)) && shown.length >= Math.min(3, total), `${preset}: ${shown.length} of ${total} labels`);
-    const w = (await T(() => window.__teach.screen('somigliana'))).length && (await page.locator('#panel-somigliana').boundingBox());
+    const w = await page.locator('#panel-somigliana').boundingBox();
+    const handles = (await T(() => window.__teach.screen('somigliana'))).map((q) => ({ x: q.x - w.x, y: q.y - w.y }));
     for (let a = 0; a < shown.length; a++) {
       const A = shown[a];
       assert(A.x >= 0 && A.y >= 0 && A.x + A.width <= w.width && A.y + A.height <= w.height, `${preset}: label of edge ${A.edge} leaves the panel`);
+      for (const q of handles) assert(!(q.x > A.x - 5 && q.x < A.x + A.width + 5 && q.y > A.y - 5 && q.y < A.y + A.height + 5), `${preset}: the label of edge ${A.edge} covers a handle`);
       for (let b = a + 1; b < shown.length; b++) {
         const B = shown[b];
         const hit = A.x < B.x + B.width && B.x < A.x + A.width && A.y < B.y + B.height && B.y < A.y + A.height;
@@ -508,6 +510,12 @@ test('teach: a phone (390×844) and a small window (800×600): nothing wider tha
   await phone.mouse.up();
   await phone.evaluate(twoFrames);
   assert((await phone.evaluate(() => window.__teach.undoDepth)) >= 1, 'dragging on the phone panel did nothing');
+  // A glossary entry tapped on the phone shows the Somigliana panel with the highlight.
+  await phone.locator('#step-glossary li[data-show]').first().click();
+  await phone.evaluate(twoFrames);
+  vis = await visible();
+  assert(vis.length === 1 && vis[0].id === 'panel-somigliana' && (await phone.evaluate(() => window.__teach.highlight)) !== null, `after a glossary tap: ${JSON.stringify(vis)}`);
+  await phone.locator('#step-prev').focus();
   for (let i = 0; i < 7; i++) {
     await phone.click(`#step-buttons button[data-step="${i}"]`);
     await phone.evaluate(twoFrames);

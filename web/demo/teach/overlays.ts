@@ -155,6 +155,11 @@ function placeStretchLabels(p: Painter, v: View, s: Scene): { shown: LabelBox[];
   const size = 10;
   const shown: LabelBox[] = [];
   const blocked: LabelBox[] = [{ edge: -1, x: 0, y: 0, width: v.width, height: 46 }];
+  // The handles stay clear, so that a label never sits where the user grabs a vertex.
+  for (let i = 0; i < n; i++) {
+    const q = toScreen(v, s.deformed[2 * i], s.deformed[2 * i + 1]);
+    blocked.push({ edge: -1, x: q[0] - 8, y: q[1] - 8, width: 16, height: 16 });
+  }
   // Longest edges first: their labels matter most and have the most room.
   const order = Array.from({ length: n }, (_, k) => k).sort((a, b) => ps.length[b] - ps.length[a]);
   for (const k of order) {

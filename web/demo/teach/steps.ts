@@ -3,6 +3,7 @@
 // highlight that quantity on the Somigliana panel) and the engine's numbers on the current cage.
 import { STEPS, formulaHtml, glossaryHtml } from './explain.ts';
 import type { Highlight } from './explain.ts';
+import { showTab } from './controls.ts';
 import { ui } from './page.ts';
 import type { Teach } from './teach.ts';
 
@@ -19,6 +20,8 @@ export function buildStepButtons(app: Teach): void {
     for (const el of ui.stepGlossary.querySelectorAll('li.on')) el.classList.remove('on');
     li?.classList.add('on');
     app.highlight = h;
+    // On a phone (one panel at a time) the highlight is on the Somigliana panel: show it.
+    if (h && app.tab !== 'somigliana' && window.matchMedia('(max-width: 700px)').matches) showTab(app, 'somigliana');
     app.requestFrame();
   };
   const clear = (): void => {
