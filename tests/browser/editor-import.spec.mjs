@@ -119,8 +119,8 @@ const outsideView = async (points) => {
   const s = await hook((p) => window.__editor.project(p), points);
   return s.filter((q) => !(q.x >= 0 && q.x <= w && q.y >= 0 && q.y <= h)).length;
 };
-/** The deformed mesh and cage as drawn: the box of both. */
-const modelBox = async () => bbox([...objVertices(await hook(() => window.__editor.exportObj())), ...(await hook(() => window.__editor.cage()))]);
+/** The deformed mesh and cage as drawn (the editor's y-up frame): the box of both. */
+const modelBox = async () => bbox([...(await hook(() => window.__editor.meshPositions())), ...(await hook(() => window.__editor.cage()))]);
 const importViaDialog = async (mesh, { cage = null, up = 'y', kind = null } = {}) => {
   await button('import mesh / cage').click();
   await page.locator('#import-dialog').waitFor({ state: 'visible', timeout: 10_000 });
@@ -333,6 +333,7 @@ test('editor: the import dialog takes a mesh alone; its made cage (automatic whe
   await page.locator('#import-cancel').click();
   await importViaDialog({ name: 'ball.obj', mimeType: 'text/plain', buffer: Buffer.from(toObj(ball.positions, ball.faces)) }, { kind: autoOffered ? 'auto' : 'box' });
   await waitModel('custom:ball.obj');
+  assert((await outsideView(corners(await modelBox()))) === 0, 'the camera does not frame the imported model');
   const cage = await hook(() => window.__editor.cage());
   const faces = await hook(() => window.__editor.cageFaces());
   assert(libraryCageError(cage, faces) === null, 'the made cage is not a valid cage for the library');
@@ -367,6 +368,7 @@ test('editor: the dialog imports a z-up mesh with a cage of any name; a bad cage
 
   await importViaDialog({ name: 'body.obj', mimeType: 'text/plain', buffer: Buffer.from(toObj(body.positions, body.faces)) }, { cage: { name: 'wrapper.obj', mimeType: 'text/plain', buffer: Buffer.from(toObj(cube, cubeQuads)) }, up: 'z' });
   await waitModel('custom:body.obj');
+  assert((await outsideView(corners(await modelBox()))) === 0, 'the camera does not frame the imported z-up model');
   const rest = await hook(() => window.__editor.restCage());
   const turned = cube.map((_, i) => [cube[i - (i % 3)], cube[i - (i % 3) + 2], -cube[i - (i % 3) + 1]][i % 3]);
   assert(rest.length === 24 && rest.every((x, i) => x === turned[i]), 'the cage is not wrapper.obj turned z-up → y-up');

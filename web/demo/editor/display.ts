@@ -6,29 +6,16 @@ import { ui } from './page.ts';
 import { METHOD_NAMES } from './precompute.ts';
 import type { EditorState } from './state.ts';
 
-/** Frames the model's rest cage, or restores a saved camera (position and target). */
+/** Frames the model (mesh and cage) from the front, above and right, or restores a saved camera (position and target). */
 export function fitCamera(ed: Editor, camera: EditorState['camera']): void {
-  const p = ed.model!.rest;
-  const lo = new Vector3(Infinity, Infinity, Infinity);
-  const hi = new Vector3(-Infinity, -Infinity, -Infinity);
-  for (let i = 0; i < p.length; i += 3) {
-    lo.min(new Vector3(p[i], p[i + 1], p[i + 2]));
-    hi.max(new Vector3(p[i], p[i + 1], p[i + 2]));
-  }
-  const centre = lo.clone().add(hi).multiplyScalar(0.5);
-  const radius = hi.distanceTo(lo) / 2;
+  ed.gizmo.transform.setSize(0.8);
+  if (!camera) return frameAll(ed, new Vector3(0.55, 0.6, 1));
+  const radius = grow(new Box3(), ed.model!.rest).getSize(new Vector3()).length() / 2;
   ed.camera.near = radius / 100;
   ed.camera.far = radius * 100;
-  const controls = ed.viewA.controls;
-  if (camera) {
-    ed.camera.position.set(camera[0], camera[1], camera[2]);
-    controls.target.set(camera[3], camera[4], camera[5]);
-  } else {
-    ed.camera.position.copy(centre).add(new Vector3(0.55, 0.6, 1).normalize().multiplyScalar(radius * 3.2));
-    controls.target.copy(centre);
-  }
-  controls.update();
-  ed.gizmo.transform.setSize(0.8);
+  ed.camera.position.set(camera[0], camera[1], camera[2]);
+  ed.viewA.controls.target.set(camera[3], camera[4], camera[5]);
+  ed.viewA.controls.update();
 }
 
 /**
@@ -75,8 +62,8 @@ export function frameBox(ed: Editor, box: Box3, direction?: Vector3): void {
   const halfV = (ed.camera.fov * Math.PI) / 360;
   const halfH = Math.atan(Math.tan(halfV) * (w / h));
   const distance = (1.08 * radius) / Math.sin(Math.min(halfV, halfH));
-  ed.camera.near = Math.max(distance - radius, radius) / 100;
-  ed.camera.far = (distance + radius) * 10;
+  ed.camera.near = radius / 100;
+  ed.camera.far = (distance + radius) * 100;
   ed.camera.position.copy(centre).addScaledVector(dir, distance);
   controls.target.copy(centre);
   controls.update();

@@ -36,6 +36,8 @@ interface EditorHooks {
   /** The cage's faces (the edited ones in the cage edit mode) and the bound model's rest cage. */
   cageFaces(): number[];
   restCage(): number[];
+  /** The mesh as drawn in view A (flat xyz, the editor's y-up frame). */
+  meshPositions(): number[];
   readonly editing: boolean;
   /** Cage faces drawn marked (red: invalid rest cage; amber: a pose's warning). */
   readonly marked: number;
@@ -84,6 +86,7 @@ function hooks(editor: Editor): EditorHooks {
     applyToSelection: (step) => editor.gizmo.apply(step),
     cageFaces: () => Array.from(editor.edit.active ? editor.edit.faces : (editor.model?.cage.faces ?? [])),
     restCage: () => Array.from(editor.model?.rest ?? []),
+    meshPositions: () => Array.from(editor.viewA.target?.geometry.getAttribute('position').array ?? []),
     get editing() {
       return editor.edit.active;
     },
