@@ -480,6 +480,13 @@ test('teach: the state is autosaved (reload) and a share link opens the same cag
   const shared = await other.evaluate(() => ({ d: window.__teach.deformed, p: window.__teach.params }));
   assert(close(shared.d, before.d, 2e-6) && shared.p.blend === 0.4, `the shared link opened ${JSON.stringify(shared)}`);
   assert(otherErrors.length === 0, otherErrors.join('\n'));
+  // A damaged link: a readable message, and the page works with the default cage.
+  await other.goto('about:blank');
+  await openTeach(other, `${url.split('#')[0]}#state=${url.split('#state=')[1].slice(0, 20)}`);
+  const msg = `${await other.locator('#error-title').textContent()}: ${await other.locator('#error-message').textContent()}`;
+  assert(/bad-state/.test(msg) && /link/.test(msg), `a damaged link shows '${msg}'`);
+  assert((await other.evaluate(() => window.__teach.vertexCount)) === 10 && (await other.evaluate(() => window.__teach.validation.ok)), 'no default cage after a damaged link');
+  assert(otherErrors.length === 0, otherErrors.join('\n'));
   await other.close();
   await page.fill('#blend', '0.5');
   await settle();
