@@ -8,7 +8,7 @@ import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, CageError, SomiglianaError, init, objTriangles, parseObj } from '../web/src/index.ts';
 import type { Bulging, DeformParams, Method } from '../web/src/index.ts';
-import { maxAbsDiff, rng, expectError } from './helpers.ts';
+import { CUBE, CUBE_FACES, TET, TET_FACES, expectError, flipAll, icosphere, maxAbsDiff, rng } from './helpers.ts';
 
 beforeAll(async () => {
   await init();
@@ -16,51 +16,6 @@ beforeAll(async () => {
 
 // ---------------------------------------------------------------------------------------
 // Geometry
-
-/** The cube [0, 2]³: 8 vertices, 12 triangles, counter-clockwise seen from outside. */
-const CUBE = [0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 0, 0, 2, 2, 0, 2, 2, 2, 2, 0, 2, 2];
-const CUBE_FACES = [0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7];
-const TET = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1];
-const TET_FACES = [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3];
-
-/** Every face (a, b, c) as (a, c, b). */
-function flipAll(faces: ArrayLike<number>): number[] {
-  const out = Array.from(faces);
-  for (let k = 0; k < out.length; k += 3) [out[k + 1], out[k + 2]] = [out[k + 2], out[k + 1]];
-  return out;
-}
-
-/** An icosahedron subdivided `level` times, projected on the sphere of radius `r`. */
-function icosphere(level: number, r = 1): { positions: number[]; faces: number[] } {
-  const t = (1 + Math.sqrt(5)) / 2;
-  const v: number[][] = [
-    [-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t],
-    [0, -1, -t], [0, 1, -t], [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1],
-  ].map((p) => p.map((x) => x / Math.hypot(...p)));
-  let f: number[][] = [
-    [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-    [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
-  ];
-  for (let l = 0; l < level; l++) {
-    const mid = new Map<string, number>();
-    const m = (a: number, b: number) => {
-      const key = a < b ? `${a},${b}` : `${b},${a}`;
-      let i = mid.get(key);
-      if (i === undefined) {
-        const p = [0, 1, 2].map((k) => (v[a][k] + v[b][k]) / 2);
-        const n = Math.hypot(...p);
-        i = v.push(p.map((x) => x / n)) - 1;
-        mid.set(key, i);
-      }
-      return i;
-    };
-    f = f.flatMap(([a, b, c]) => {
-      const [ab, bc, ca] = [m(a, b), m(b, c), m(c, a)];
-      return [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]];
-    });
-  }
-  return { positions: v.flat().map((x) => r * x), faces: f.flat() };
-}
 
 interface Model {
   name: string;

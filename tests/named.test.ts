@@ -13,14 +13,12 @@ import {
   init,
 } from '../web/src/index.ts';
 import type { Method } from '../web/src/index.ts';
-import { SQUARE, maxAbsDiff } from './helpers.ts';
+import { CUBE, CUBE_FACES, SQUARE, maxAbsDiff } from './helpers.ts';
 
 beforeAll(async () => {
   await init();
 });
 
-const CUBE = [0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 0, 0, 2, 2, 0, 2, 2, 2, 2, 0, 2, 2];
-const CUBE_FACES = [0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7];
 const named2 = [
   ['somigliana', SomiglianaDeformer2D],
   ['green', GreenDeformer2D],

@@ -15,6 +15,7 @@ import type { Bulging, DeformParams, Method } from '../web/src/index.ts';
 import type { Result, Use } from './prop-api-entry.ts';
 import { BoundedModule, params, seeded } from './prop-support.ts';
 import type { Outcome } from './prop-support.ts';
+import { CUBE, CUBE_FACES, TET, TET_FACES, flipAll, icosphere, maxAbsDiff, similarity2 } from './helpers.ts';
 
 const ROOT = join(import.meta.dirname, '..');
 const api = new BoundedModule(join(import.meta.dirname, 'prop-api-entry.ts'), [], { fn: 'setup', args: [join(ROOT, 'web', 'pkg', 'somigliana_core_bg.wasm')] });
@@ -127,44 +128,8 @@ const use2d: fc.Arbitrary<Use> = fc
     }),
   );
 
-const CUBE = [0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 0, 0, 2, 2, 0, 2, 2, 2, 2, 0, 2, 2];
-const CUBE_FACES = [0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7];
-const TET = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1];
-const TET_FACES = [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3];
 const OCT = [1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1];
 const OCT_FACES = [0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5];
-
-/** An icosahedron subdivided `level` times, on the sphere of radius `r`. */
-function icosphere(level: number, r = 1): { positions: number[]; faces: number[] } {
-  const t = (1 + Math.sqrt(5)) / 2;
-  const v: number[][] = [
-    [-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t],
-    [0, -1, -t], [0, 1, -t], [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1],
-  ].map((p) => p.map((x) => x / Math.hypot(...p)));
-  let f: number[][] = [
-    [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-    [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
-  ];
-  for (let l = 0; l < level; l++) {
-    const mid = new Map<string, number>();
-    const m = (a: number, b: number) => {
-      const key = a < b ? `${a},${b}` : `${b},${a}`;
-      let i = mid.get(key);
-      if (i === undefined) {
-        const p = [0, 1, 2].map((k) => (v[a][k] + v[b][k]) / 2);
-        const n = Math.hypot(...p);
-        i = v.push(p.map((x) => x / n)) - 1;
-        mid.set(key, i);
-      }
-      return i;
-    };
-    f = f.flatMap(([a, b, c]) => {
-      const [ab, bc, ca] = [m(a, b), m(b, c), m(c, a)];
-      return [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]];
-    });
-  }
-  return { positions: v.flat().map((x) => r * x), faces: f.flat() };
-}
 
 interface Similarity {
   s: number;
@@ -191,24 +156,6 @@ function similarity3(p: ArrayLike<number>, { s, R, t }: Similarity): Float64Arra
   for (let i = 0; i < p.length; i += 3) {
     for (let k = 0; k < 3; k++) out[i + k] = s * (R[k] * p[i] + R[3 + k] * p[i + 1] + R[6 + k] * p[i + 2]) + t[k];
   }
-  return out;
-}
-
-/** x ↦ s R(angle) x + t on flat 2D positions. */
-function similarity2(p: ArrayLike<number>, s: number, angle: number, tx: number, ty: number): Float64Array {
-  const out = new Float64Array(p.length);
-  const c = Math.cos(angle);
-  const sn = Math.sin(angle);
-  for (let i = 0; i < p.length; i += 2) {
-    out[i] = s * (c * p[i] - sn * p[i + 1]) + tx;
-    out[i + 1] = s * (sn * p[i] + c * p[i + 1]) + ty;
-  }
-  return out;
-}
-
-function flipAll(faces: ArrayLike<number>): number[] {
-  const out = Array.from(faces);
-  for (let k = 0; k < out.length; k += 3) [out[k + 1], out[k + 2]] = [out[k + 2], out[k + 1]];
   return out;
 }
 
@@ -371,12 +318,6 @@ function insideOf(cage: Cage, samples: number[][]): Float64Array {
 }
 
 const unitSamples = (count: number) => fc.array(fc.array(fc.double({ min: 0.001, max: 0.999, noNaN: true }), { minLength: 3, maxLength: 3 }), { minLength: count, maxLength: count });
-
-function maxAbsDiff(a: ArrayLike<number>, b: ArrayLike<number>): number {
-  let m = 0;
-  for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]));
-  return m;
-}
 
 function diameter(p: ArrayLike<number>, dim: number): number {
   let s = 0;
