@@ -321,32 +321,60 @@ test('editor: the rest and the deformed cage export as OBJ', async () => {
   await page.waitForFunction((c) => window.__editor.cage().every((x, i) => x === c[i]), cage, { timeout: 20_000 });
 });
 
-const ball = octasphere(2, 0.8, [0.2, 0.9, -0.1]);
-let autoOffered = false;
-test('editor: the import dialog takes a mesh alone; its made cage (automatic where the library has it, else a box) deforms it', async () => {
+const ball = octasphere(3, 0.8, [0.2, 0.9, -0.1]);
+test('editor: the import dialog takes a mesh alone and makes an automatic cage (face count and offset sliders) that deforms it', async () => {
   await button('import mesh / cage').click();
   await page.locator('#import-dialog').waitFor({ state: 'visible' });
   for (const label of ['mesh', 'cage (optional)', 'up axis (y / z)']) assert(await page.locator('#import-form label', { hasText: label }).first().isVisible(), `the dialog has no '${label}' field`);
-  autoOffered = await page.locator('#import-kind-auto').isVisible();
+  assert(await page.locator('#import-kind-auto').isChecked(), 'the automatic cage is not the default for a mesh alone');
   await page.locator('#import-mesh').setInputFiles({ name: 'ball.obj', mimeType: 'text/plain', buffer: Buffer.from(toObj(ball.positions, ball.faces)) });
+  await page.locator('#import-cage-clear').click();
+  await page.locator('#import-faces').fill('120');
+  await page.locator('#import-offset').fill('0.03');
+  assert((await page.locator('#import-faces-value').textContent()) === '120', 'the face-count slider does not show its value');
   await page.screenshot({ path: join(shots, 'editor-import-dialog.png') });
-  await page.locator('#import-cancel').click();
-  await importViaDialog({ name: 'ball.obj', mimeType: 'text/plain', buffer: Buffer.from(toObj(ball.positions, ball.faces)) }, { kind: autoOffered ? 'auto' : 'box' });
+  // The progress panel's texts while the cage is made (collected as they change, no timing).
+  await page.evaluate(() => {
+    window.__progressTexts = [];
+    new MutationObserver(() => window.__progressTexts.push(document.getElementById('progress-text').textContent)).observe(document.getElementById('progress-text'), { childList: true, characterData: true, subtree: true });
+  });
+  await page.locator('#import-ok').click();
   await waitModel('custom:ball.obj');
   assert((await outsideView(corners(await modelBox()))) === 0, 'the camera does not frame the imported model');
   const cage = await hook(() => window.__editor.cage());
   const faces = await hook(() => window.__editor.cageFaces());
-  assert(libraryCageError(cage, faces) === null, 'the made cage is not a valid cage for the library');
+  assert(libraryCageError(cage, faces) === null, 'the automatic cage is not a valid cage for the library');
   const inside = lib.Cage.mesh(cage, faces);
-  assert(inside.inside(ball.positions).every((x) => x === 1), 'a mesh vertex lies outside the made cage');
+  assert(inside.inside(ball.positions).every((x) => x === 1), 'a mesh vertex lies outside the automatic cage');
   inside.dispose();
+  const own = lib.generateCageSync(ball.positions, ball.faces.flat(), { faces: 120, offset: 0.03 });
+  assert(own.faces.length === faces.length && Array.from(own.faces).every((x, i) => x === faces[i]), `the cage is not the library's generateCage with the dialog's face count and offset (${faces.length / 3} faces, the library ${own.faces.length / 3})`);
+  const progress = await page.evaluate(() => window.__progressTexts);
+  assert(progress.some((t) => /automatic cage for ball\.obj \(120 faces/.test(t)), `no progress of the automatic cage was shown: ${JSON.stringify(progress.slice(0, 3))}`);
   const notice = (await page.locator('#notice').textContent()) ?? '';
-  if (autoOffered) assert(/automatic cage/.test(notice), `no notice of the automatic cage: '${notice}'`);
-  else assert(/box cage was made/.test(notice) && cage.length / 3 === 26, `no box cage (${cage.length / 3} vertices, notice '${notice}')`);
+  assert(new RegExp(`automatic cage of ${faces.length / 3} faces`).test(notice), `no notice of the automatic cage: '${notice}'`);
   const before = { sum: await checksum(), image: await shot('editor-import-ball') };
+  await page.screenshot({ path: join(shots, 'editor-import-ball-page.png') });
   await dragHandle(await loneHandle(), 30, -40);
   assert(Math.abs((await checksum()) - before.sum) > 1e-3, 'dragging a handle does not deform the imported mesh');
   assert(pixelDiff(before.image, await shot('editor-import-ball-dragged')) > 200, 'the drawing did not change with the drag');
+});
+
+test('editor: the Cage panel’s face-count slider rebuilds the automatic cage and binds the mesh to it', async () => {
+  const before = (await hook(() => window.__editor.cageFaces())).length / 3;
+  const input = page.locator('.lil-controller').filter({ has: page.locator('.lil-name', { hasText: /^automatic: faces/ }) }).locator('input').last();
+  await input.fill('60');
+  await input.press('Enter');
+  await page.waitForFunction((n) => window.__editor.cageFaces().length / 3 !== n, before, { timeout: 60_000 });
+  await settle();
+  const cage = await hook(() => window.__editor.cage());
+  const faces = await hook(() => window.__editor.cageFaces());
+  const own = lib.generateCageSync(ball.positions, ball.faces.flat(), { faces: 60, offset: 0.03 });
+  assert(own.faces.length === faces.length && Array.from(own.positions).every((x, i) => Math.abs(x - cage[i]) < 1e-12), `the rebuilt cage (${faces.length / 3} faces) is not generateCage's with 60 faces (${own.faces.length / 3})`);
+  assert((await hook(() => window.__editor.restCage())).length === cage.length, 'the mesh is not bound to the rebuilt cage');
+  const sum = await checksum();
+  await dragHandle(await loneHandle(), -30, 30);
+  assert(Math.abs((await checksum()) - sum) > 1e-3, 'the mesh does not follow the rebuilt cage');
 });
 
 // A z-up body and a cage file whose name says nothing: the dialog names which is which.

@@ -3,7 +3,7 @@
 // deformed mesh (OBJ, GLB), the rest and the deformed cage (OBJ) and the pose (JSON) as downloads.
 // Files keep their own frame: a z-up file is turned y-up on import and back on export.
 import { objPositions, parseObj, SomiglianaError, writeObj } from '../../src/index.ts';
-import { autoCage, hasAutoCage } from './autocage.ts';
+import { autoCage } from './autocage.ts';
 import type { AutoCageOptions } from './autocage.ts';
 import { faceRecords } from './cagecheck.ts';
 import { frameAll } from './display.ts';
@@ -37,7 +37,7 @@ async function makeModel(c: ImportChoice): Promise<Model | null> {
     const origin = { name: c.cage.name, faceRecord: cage.obj ? faceRecords(cage.obj.faces) : undefined };
     return customModel(name, mesh, { positions: fromUp(cage.positions, c.up), faces: cage.faces }, { up: c.up, origin, source: { kind: 'file' } });
   }
-  if (c.kind === 'auto' && hasAutoCage) {
+  if (c.kind === 'auto') {
     const options = { faces: c.faces, offset: c.offset };
     let cage: MeshArrays;
     try {

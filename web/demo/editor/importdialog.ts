@@ -1,7 +1,7 @@
 // The import dialog: the user names the mesh file, the cage file (optional) and the up axis;
 // without a cage, the automatic cage (face count and offset) or a box. Files dropped on the page
 // open it with the larger file as the mesh and the other as the cage ("swap" exchanges them).
-import { AUTO_DEFAULTS, FACE_RANGE, hasAutoCage, OFFSET_RANGE } from './autocage.ts';
+import { AUTO_DEFAULTS, FACE_RANGE, OFFSET_RANGE } from './autocage.ts';
 import type { Editor } from './editor.ts';
 import { importModel } from './files.ts';
 import { ui } from './page.ts';
@@ -19,7 +19,7 @@ function sync(): void {
   const noCage = !ui.importCage.files?.length;
   ui.importNoCage.disabled = !noCage;
   ui.importNoCage.classList.toggle('off', !noCage);
-  ui.importAutoOptions.hidden = !(hasAutoCage && ui.importKindAuto.checked);
+  ui.importAutoOptions.hidden = !ui.importKindAuto.checked;
   ui.importFacesValue.textContent = ui.importFaces.value;
   ui.importOffsetValue.textContent = `${(100 * Number(ui.importOffset.value)).toFixed(1)} % of the diagonal`;
   ui.importSwap.disabled = !ui.importMesh.files?.length || noCage;
@@ -42,10 +42,7 @@ export function bindImportDialog(ed: Editor): void {
   editor = ed;
   Object.assign(ui.importFaces, { min: String(FACE_RANGE.min), max: String(FACE_RANGE.max), step: String(FACE_RANGE.step), value: String(AUTO_DEFAULTS.faces) });
   Object.assign(ui.importOffset, { min: String(OFFSET_RANGE.min), max: String(OFFSET_RANGE.max), step: String(OFFSET_RANGE.step), value: String(AUTO_DEFAULTS.offset) });
-  // Without the library's generateCage there is no automatic choice at all.
-  ui.importKindAutoLabel.hidden = !hasAutoCage;
-  ui.importKindAuto.disabled = !hasAutoCage;
-  (hasAutoCage ? ui.importKindAuto : ui.importKindBox).checked = true;
+  ui.importKindAuto.checked = true;
   for (const el of [ui.importMesh, ui.importCage, ui.importKindAuto, ui.importKindBox, ui.importFaces, ui.importOffset]) {
     el.addEventListener('input', sync);
     el.addEventListener('change', sync);
@@ -73,7 +70,7 @@ export function bindImportDialog(ed: Editor): void {
       mesh,
       cage: ui.importCage.files?.[0] ?? null,
       up: ui.importUp.value === 'z' ? ('z' as const) : ('y' as const),
-      kind: hasAutoCage && ui.importKindAuto.checked ? ('auto' as const) : ('box' as const),
+      kind: ui.importKindAuto.checked ? ('auto' as const) : ('box' as const),
       faces: Number(ui.importFaces.value),
       offset: Number(ui.importOffset.value),
     };

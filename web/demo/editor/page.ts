@@ -32,7 +32,6 @@ export const ui = {
   importUp: el('import-up', HTMLSelectElement),
   importNoCage: el('import-nocage', HTMLFieldSetElement),
   importKindAuto: el('import-kind-auto', HTMLInputElement),
-  importKindAutoLabel: el('import-kind-auto-label', HTMLLabelElement),
   importKindBox: el('import-kind-box', HTMLInputElement),
   importAutoOptions: el('import-auto-options', HTMLSpanElement),
   importFaces: el('import-faces', HTMLInputElement),

@@ -5,7 +5,7 @@ import type { Controller } from 'lil-gui';
 import { SomiglianaError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import type { Editor } from './editor.ts';
-import { AUTO_DEFAULTS, autoCage, FACE_RANGE, hasAutoCage, OFFSET_RANGE } from './autocage.ts';
+import { AUTO_DEFAULTS, autoCage, FACE_RANGE, OFFSET_RANGE } from './autocage.ts';
 import { frameAll, frameSelection, viewFrom } from './display.ts';
 import { downloadCage, downloadGlb, downloadObj, downloadPose, rebuildAutoCage } from './files.ts';
 import { openImportDialog } from './importdialog.ts';
@@ -128,7 +128,7 @@ export class Panel {
     this.editFolder.add(edit, 'subdivide').name('subdivide selected faces');
     this.editFolder.add(edit, 'collapse').name('collapse selected edge');
     this.editFolder.add(edit, 'box').name('delete cage, make a box');
-    if (hasAutoCage) this.editFolder.add(edit, 'auto').name('delete cage, make an automatic one');
+    this.editFolder.add(edit, 'auto').name('delete cage, make an automatic one');
     this.editFolder.add(edit, 'bind').name('bind (leave cage edit, Tab)');
     this.editFolder.hide();
 
@@ -173,9 +173,9 @@ export class Panel {
     if (on) this.cageFolder.open();
   }
 
-  /** The automatic cage's sliders: for a model with an automatic cage (they rebuild it), and in the cage edit mode. */
+  /** The automatic cage's sliders: for a model with an automatic cage (they rebuild it), and in the cage edit mode (for its new cage). */
   private showAutoSliders(editing: boolean): void {
-    const on = hasAutoCage && (editing || this.editor.model?.source.kind === 'auto');
+    const on = editing || this.editor.model?.source.kind === 'auto';
     this.controllers.faces.show(on).updateDisplay();
     this.controllers.offset.show(on).updateDisplay();
   }
