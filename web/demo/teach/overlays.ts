@@ -301,12 +301,12 @@ export function drawLegend(p: Painter, v: View, items: LegendItem[]): void {
 }
 
 /** A vertical colour bar at the panel's right edge for the heat map's range [min, max]. */
-export function drawColourBar(p: Painter, v: View, min: number, max: number): void {
+export function drawColourBar(p: Painter, v: View, min: number, max: number, name: string): void {
   const scale = max > 0 ? max : 1;
   const lo = Math.min(0, min);
   const hi = Math.max(max, lo + 1e-12);
   const x = v.width - 26;
-  const top = 58;
+  const top = 72;
   const bottom = v.height - 40;
   const steps = 48;
   for (let j = 0; j < steps; j++) {
@@ -317,6 +317,7 @@ export function drawColourBar(p: Painter, v: View, min: number, max: number): vo
     p.path([[x, y0, x + 12, y0, x + 12, y1, x, y1]], true, { fill: c, stroke: c, width: 0.5 });
   }
   p.path([[x, top, x + 12, top, x + 12, bottom, x, bottom]], true, { stroke: COLOURS.muted, width: 1 });
+  p.text(x + 12, top - 20, name, { colour: COLOURS.muted, size: 11, align: 'right', halo: true });
   p.text(x + 12, top - 6, max.toFixed(3), { colour: COLOURS.ink, size: 10, align: 'right', halo: true });
   p.text(x + 12, bottom + 13, min.toFixed(3), { colour: COLOURS.ink, size: 10, align: 'right', halo: true });
   if (min < 0 && max > 0) {

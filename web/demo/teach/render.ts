@@ -181,7 +181,7 @@ export function drawPanel(p: Painter, v: View, s: Scene, d: PanelData, isSomigli
     drawn.legend.unshift({ label: 'rest cage', arrow: false, colour: COLOURS.rest, width: 1, dash: [5, 4] });
     drawLegend(p, v, drawn.legend);
   }
-  if (drawn.bar) drawColourBar(p, v, drawn.bar.min, drawn.bar.max);
+  if (drawn.bar) drawColourBar(p, v, drawn.bar.min, drawn.bar.max, d.heatName);
   drawTitle(p, d, d.readout);
   return drawn;
 }

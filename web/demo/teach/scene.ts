@@ -45,6 +45,8 @@ export interface PanelData {
   readout: string;
   /** The chosen coordinate's value at every mesh point (MVC, Green; Somigliana: ½ tr T_i), or null. */
   heat: Float64Array | null;
+  /** What the heat map shows (φ, ψ, ½ tr T), named over the colour bar. */
+  heatName: string;
   note: string;
 }
 

@@ -378,7 +378,8 @@ export class Teach {
       else if (st) note = `${m === 'green' && st.kind === 'edge' ? 'ψ' : 'φ'} of ${name}: min ${st.min.toFixed(3)}, max ${st.max.toFixed(3)}${st.negative ? ` · negative at ${st.negative} points (violet)` : ' · never negative'}`;
       else note = 'MVC has no edge coordinates';
     }
-    return { method: m, title: TITLES[m], out: this.out[m] ?? null, readout, heat: this.overlays.field ? (this.heat[m] ?? null) : null, note };
+    const heatName = m === 'somigliana' ? '½ tr Tᵢ' : m === 'green' && this.pick.kind === 'edge' ? 'ψₖ' : 'φᵢ';
+    return { method: m, title: TITLES[m], out: this.out[m] ?? null, readout, heat: this.overlays.field ? (this.heat[m] ?? null) : null, heatName, note };
   }
 
   draw(): void {
