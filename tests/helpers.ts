@@ -1,16 +1,7 @@
 // Shared helpers of the Node tests: a seeded RNG, small 2D and 3D geometry, error and CLI checks.
 
-/** SplitMix32-style seeded RNG returning numbers in [0, 1). */
-export function rng(seed: number): () => number {
-  let s = seed >>> 0;
-  return () => {
-    s = (s + 0x9e3779b9) >>> 0;
-    let z = s;
-    z = Math.imul(z ^ (z >>> 16), 0x85ebca6b) >>> 0;
-    z = Math.imul(z ^ (z >>> 13), 0xc2b2ae35) >>> 0;
-    return ((z ^ (z >>> 16)) >>> 0) / 4294967296;
-  };
-}
+/** SplitMix32-style seeded RNG returning numbers in [0, 1) (shared with the benchmarks). */
+export { rng } from '../scripts/rng.mjs';
 
 export const SQUARE = [0, 0, 2, 0, 2, 2, 0, 2];
 export const L_SHAPE = [0, 0, 3, 0, 3, 1, 1, 1, 1, 3, 0, 3];
