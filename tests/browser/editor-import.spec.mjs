@@ -377,6 +377,19 @@ test('editor: the Cage panel’s face-count slider rebuilds the automatic cage a
   assert(Math.abs((await checksum()) - sum) > 1e-3, 'the mesh does not follow the rebuilt cage');
 });
 
+test('editor: the automatic cage shows progress and can be cancelled; the model stays', async () => {
+  const big = octasphere(5, 1, [0, 1, 0]);
+  await importViaDialog({ name: 'big.obj', mimeType: 'text/plain', buffer: Buffer.from(toObj(big.positions, big.faces)) }, { kind: 'auto' });
+  await page.locator('#progress').waitFor({ state: 'visible', timeout: 20_000 });
+  assert(/automatic cage for big\.obj/.test((await page.locator('#progress-text').textContent()) ?? ''), 'the progress panel does not name the automatic cage');
+  await page.locator('#progress-cancel').click();
+  await page.locator('#progress').waitFor({ state: 'hidden', timeout: 20_000 });
+  await settle();
+  assert(!(await errorText()), `cancelling shows an error: ${await errorText()}`);
+  assert(/cancelled/i.test((await page.locator('#notice').textContent()) ?? ''), 'no notice of the cancellation');
+  assert((await hook(() => window.__editor.model)) === 'custom:ball.obj', `after cancelling the model is ${await hook(() => window.__editor.model)}`);
+});
+
 // A z-up body and a cage file whose name says nothing: the dialog names which is which.
 const body = octasphere(1, 0.8, [0, 0, 0.9]);
 const cubeQuads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
@@ -417,6 +430,8 @@ test('editor: cage edit — move a rest vertex, subdivide a face, collapse an ed
   assert(file.every((x, i) => Math.abs(x - body.positions[i]) < 1e-6), 'the mesh is not at rest in the cage edit mode');
   const status = async () => (await page.locator('#cage-status').textContent()) ?? '';
   assert(/valid cage, 8 vertices, 12 faces/.test(await status()), `the cage status reads '${await status()}'`);
+  await button('reset to rest').click();
+  assert(/bind the edited cage first/.test((await page.locator('#notice').textContent()) ?? ''), 'a pose in the cage edit mode is not refused with a notice');
 
   // Move a rest vertex: the edited cage changes, the bound rest cage and the mesh do not.
   const i = await loneHandle();

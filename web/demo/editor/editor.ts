@@ -183,6 +183,10 @@ export class Editor {
 
   /** Shows a second view with `method` beside the first (null: one view). */
   async setCompare(method: Method | null): Promise<void> {
+    if (method && this.edit.active) {
+      this.panel?.sync();
+      return notice('Side by side shows the bound cage: bind the edited cage first (Tab).', 4000);
+    }
     if (method && this.model) {
       try {
         await this.precompute.pool(this.model, method);
@@ -323,7 +327,9 @@ export class Editor {
     this.scheduleSave();
   }
 
+  /** Sets the pose (a named pose, reset to rest); not while the rest cage is edited. */
   setCage(positions: Float64Array, undoable = true): void {
+    if (this.edit.active) return notice('Poses move the bound cage: bind the edited cage first (Tab).', 4000);
     const before = Float64Array.from(this.cagePos);
     this.cagePos = Float64Array.from(positions);
     this.cageMoved();
