@@ -15,7 +15,7 @@ import type { Bulging, DeformParams, Method } from '../web/src/index.ts';
 import type { Result, Use } from './prop-api-entry.ts';
 import { BoundedModule, params, seeded } from './prop-support.ts';
 import type { Outcome } from './prop-support.ts';
-import { CUBE, CUBE_FACES, TET, TET_FACES, flipAll, icosphere, maxAbsDiff, similarity2 } from './helpers.ts';
+import { CUBE, CUBE_FACES, L_SHAPE, SQUARE, TET, TET_FACES, flipAll, icosphere, maxAbsDiff, similarity2, star } from './helpers.ts';
 
 const ROOT = join(import.meta.dirname, '..');
 const api = new BoundedModule(join(import.meta.dirname, 'prop-api-entry.ts'), [], { fn: 'setup', args: [join(ROOT, 'web', 'pkg', 'somigliana_core_bg.wasm')] });
@@ -88,18 +88,6 @@ function pointsNear(rest: number[], dim: number): fc.Arbitrary<number[]> {
     const n = p.length - (p.length % dim);
     return keepOdd ? p : p.slice(0, n);
   });
-}
-
-const SQUARE = [0, 0, 2, 0, 2, 2, 0, 2];
-const L_SHAPE = [0, 0, 3, 0, 3, 1, 1, 1, 1, 3, 0, 3];
-function star(n = 5, r1 = 2, r2 = 0.8): number[] {
-  const out: number[] = [];
-  for (let i = 0; i < 2 * n; i++) {
-    const a = (i * Math.PI) / n;
-    const r = i % 2 === 0 ? r1 : r2;
-    out.push(r * Math.cos(a), r * Math.sin(a));
-  }
-  return out;
 }
 
 /** 2D use: a random polygon (0–8 vertices, sometimes an odd count, a duplicated vertex). */
