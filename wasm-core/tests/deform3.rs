@@ -8,6 +8,7 @@
 
 mod common;
 
+use common::shapes3::{bar_cage, models_dir, read_obj};
 use common::{flat3 as flat, Rng};
 use glam::{DQuat, DVec3};
 use somigliana_core::cage3::Cage3;
@@ -17,36 +18,6 @@ use somigliana_core::deform::{Bulging, Params};
 use somigliana_core::engine::deform_f64;
 use somigliana_core::kernels::kelvin::rest_traction;
 use somigliana_core::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
-
-/// Reads `v` and triangulated `f` records of an OBJ file.
-fn read_obj(path: &str) -> Option<(Vec<f64>, Vec<u32>)> {
-    let text = std::fs::read_to_string(path).ok()?;
-    let (mut v, mut f) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let t: Vec<&str> = line.split_whitespace().collect();
-        match t.first() {
-            Some(&"v") => v.extend(t[1..4].iter().map(|x| x.parse::<f64>().unwrap())),
-            Some(&"f") => {
-                let idx: Vec<u32> = t[1..].iter().map(|x| x.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
-                for k in 1..idx.len() - 1 {
-                    f.extend([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    Some((v, f))
-}
-
-fn models_dir() -> String {
-    format!("{}/../public/models", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A box cage subdivided `nx × ny × nz` (a 4:1 bar with the default arguments).
-fn bar_cage() -> Cage3 {
-    let (pos, faces) = read_obj(&format!("{}/bar.cage.obj", models_dir())).expect("public/models/bar.cage.obj");
-    Cage3::new(&pos, &faces).unwrap()
-}
 
 fn cube_cage() -> Cage3 {
     common::shapes3::cube(DVec3::ZERO, DVec3::ONE)

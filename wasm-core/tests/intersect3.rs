@@ -5,22 +5,11 @@
 
 mod common;
 
-use common::shapes3::{cube, icosphere};
+use common::shapes3::{cube, icosphere, merged};
 use glam::DVec3;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::intersect3::faces_intersect;
 use somigliana_core::CageError;
-
-/// Positions and faces of several cages as one cage input (indices offset per part).
-fn merged(parts: &[Cage3]) -> (Vec<f64>, Vec<u32>) {
-    let (mut pos, mut idx) = (Vec::new(), Vec::new());
-    for c in parts {
-        let base = (pos.len() / 3) as u32;
-        pos.extend(c.verts.iter().flat_map(|p| p.to_array()));
-        idx.extend(c.faces.iter().flat_map(|f| f.map(|i| i as u32 + base)));
-    }
-    (pos, idx)
-}
 
 fn boxed(lo: [f64; 3], hi: [f64; 3]) -> Cage3 {
     cube(DVec3::from(lo), DVec3::from(hi))

@@ -17,10 +17,11 @@
 mod common;
 mod prop_support;
 
-use common::shapes3::{cube, icosphere, l_block, l_block_inside};
-use glam::{DMat3, DQuat, DVec2, DVec3};
+use common::shapes3::{cube, icosphere, l_block, l_block_inside, merged};
+use glam::{DMat3, DVec2, DVec3};
 use proptest::prelude::*;
 use prop_support::check;
+use prop_support::geometry::{flat2, flat3, idx, octahedron, rotation};
 use somigliana_core::cage2::{twice_signed_area, Cage2};
 use somigliana_core::cage3::Cage3;
 use somigliana_core::error::CageError;
@@ -73,12 +74,6 @@ fn face_index(nv: u32) -> impl Strategy<Value = u32> {
     ]
 }
 
-/// A random rotation (unit quaternion from a random axis and angle).
-fn rotation() -> impl Strategy<Value = DQuat> {
-    ((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0).prop_filter("axis", |(x, y, z)| x * x + y * y + z * z > 0.01), -PI..PI)
-        .prop_map(|((x, y, z), a)| DQuat::from_axis_angle(DVec3::new(x, y, z).normalize(), a))
-}
-
 /// A similarity `x ↦ s R x + t` of the plane: (scale, angle, translation).
 fn similarity2() -> impl Strategy<Value = (f64, f64, DVec2)> {
     (0.05f64..20.0, -PI..PI, -50.0f64..50.0, -50.0f64..50.0).prop_map(|(s, a, x, y)| (s, a, DVec2::new(x, y)))
@@ -121,18 +116,6 @@ fn star_polygon() -> impl Strategy<Value = Vec<DVec2>> {
         })
 }
 
-fn flat2(v: &[DVec2]) -> Vec<f64> {
-    v.iter().flat_map(|p| [p.x, p.y]).collect()
-}
-
-fn flat3(v: &[DVec3]) -> Vec<f64> {
-    v.iter().flat_map(|p| p.to_array()).collect()
-}
-
-fn idx(f: &[[usize; 3]]) -> Vec<u32> {
-    f.iter().flat_map(|t| t.map(|i| i as u32)).collect()
-}
-
 /// A valid closed mesh: a convex one (a regular octahedron, a box, an icosphere) under a random
 /// invertible affine map with positive determinant, or a star-shaped one (an icosphere with
 /// random radii per vertex), as (name, vertices, faces counter-clockwise from outside).
@@ -160,16 +143,6 @@ fn valid_mesh() -> impl Strategy<Value = (String, Vec<DVec3>, Vec<[usize; 3]>)> 
         let v = v.iter().map(|p| m * *p + t).collect();
         (name.to_string(), v, f)
     })
-}
-
-fn octahedron() -> (Vec<DVec3>, Vec<[usize; 3]>) {
-    let v = vec![DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z];
-    let mut f = Vec::new();
-    for (a, b) in [(0, 2), (2, 1), (1, 3), (3, 0)] {
-        f.push([a, b, 4]);
-        f.push([b, a, 5]);
-    }
-    (v, f)
 }
 
 /// Checks that a 2D error names elements that exist and are what it says.
@@ -542,17 +515,6 @@ fn queries_follow_rigid_motions() {
 }
 
 // ---------------------------------------------------------------- 3D self-intersection
-
-/// Positions and faces of several cages as one cage input (indices offset per part).
-fn merged(parts: &[Cage3]) -> (Vec<f64>, Vec<u32>) {
-    let (mut pos, mut idx) = (Vec::new(), Vec::new());
-    for c in parts {
-        let base = (pos.len() / 3) as u32;
-        pos.extend(c.verts.iter().flat_map(|p| p.to_array()));
-        idx.extend(c.faces.iter().flat_map(|f| f.map(|i| i as u32 + base)));
-    }
-    (pos, idx)
-}
 
 #[test]
 fn sort_and_sweep_finds_every_pair_that_brute_force_finds() {

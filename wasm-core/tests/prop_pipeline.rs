@@ -18,7 +18,7 @@
 mod common;
 mod prop_support;
 
-use common::shapes3::{cube, icosphere};
+use common::shapes3::{bar_cage, cube, icosphere};
 use glam::{DQuat, DVec2, DVec3};
 use prop_support::check;
 use prop_support::geometry::*;
@@ -63,33 +63,6 @@ fn deform(any: &AnyCage, coords: &Coordinates, def: &[f64], p: &Params) -> Resul
 }
 
 // ---------------------------------------------------------------- 3D cages
-
-/// Reads `v` and triangulated `f` records of an OBJ file.
-fn read_obj(path: &str) -> Option<(Vec<f64>, Vec<u32>)> {
-    let text = std::fs::read_to_string(path).ok()?;
-    let (mut v, mut f) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let t: Vec<&str> = line.split_whitespace().collect();
-        match t.first() {
-            Some(&"v") => v.extend(t[1..4].iter().map(|x| x.parse::<f64>().unwrap())),
-            Some(&"f") => {
-                let idx: Vec<u32> = t[1..].iter().map(|x| x.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
-                for k in 1..idx.len() - 1 {
-                    f.extend([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    Some((v, f))
-}
-
-/// The project's 4:1 bar cage (public/models).
-fn bar_cage() -> Cage3 {
-    let path = format!("{}/../public/models/bar.cage.obj", env!("CARGO_MANIFEST_DIR"));
-    let (p, f) = read_obj(&path).expect("public/models/bar.cage.obj");
-    Cage3::new(&p, &f).unwrap()
-}
 
 /// Triangular bipyramid: 5 vertices and 6 faces, so that both the vertex and the face
 /// numbers of a row have leftovers after the groups of four.
@@ -373,6 +346,28 @@ fn half_turns_stay_finite_2d() {
 
 // ---------------------------------------------------------------- collapsed poses
 
+/// `verts` with, for each pair (a, b) in turn, vertex a moved onto vertex b.
+fn collapse<V: Copy>(verts: &[V], pairs: &[(prop::sample::Index, prop::sample::Index)]) -> Vec<V> {
+    let mut def = verts.to_vec();
+    for (a, b) in pairs {
+        let (i, j) = (a.index(def.len()), b.index(def.len()));
+        def[i] = def[j];
+    }
+    def
+}
+
+/// Every parameter combination on the pose `def` (flat) gives finite points or a typed error;
+/// `what` says the failure for the combination.
+fn finite_or_typed_error(any: &AnyCage, coords: &Coordinates, def: &[f64], what: impl Fn(&Params) -> String) -> Result<(), TestCaseError> {
+    for p in all_params() {
+        let mut out = vec![0.0; coords.count * any.dim()];
+        if deform_f64(any, coords, def, &p, &mut out).is_ok() {
+            prop_assert!(out.iter().all(|x| x.is_finite()), "{}", what(&p));
+        }
+    }
+    Ok(())
+}
+
 /// A user may drag a vertex onto another: a deformed cage with coinciding vertices (zero-length
 /// edges, collapsed faces) gives finite points for every mode, or a typed error, never NaN.
 #[test]
@@ -383,18 +378,8 @@ fn collapsed_poses_give_finite_points_3d() {
         let pts = inside3(&cage, &samples);
         prop_assume!(!pts.is_empty());
         let coords = coords_f64(&any, &pts)?;
-        let mut def = cage.verts.clone();
-        for (a, b) in &pairs {
-            let (i, j) = (a.index(def.len()), b.index(def.len()));
-            def[i] = def[j];
-        }
-        for p in all_params() {
-            let mut out = vec![0.0; pts.len()];
-            if deform_f64(&any, &coords, &flat3(&def), &p, &mut out).is_ok() {
-                prop_assert!(out.iter().all(|x| x.is_finite()), "{name} {p:?}: non-finite point for the pose {def:?}");
-            }
-        }
-        Ok(())
+        let def = collapse(&cage.verts, &pairs);
+        finite_or_typed_error(&any, &coords, &flat3(&def), |p| format!("{name} {p:?}: non-finite point for the pose {def:?}"))
     });
 }
 
@@ -409,18 +394,8 @@ fn collapsed_poses_give_finite_points_2d() {
         let pts = points2(&cage, &probes);
         prop_assume!(!pts.is_empty());
         let coords = coords_f64(&any, &pts)?;
-        let mut def = cage.verts.clone();
-        for (a, b) in &pairs {
-            let (i, j) = (a.index(def.len()), b.index(def.len()));
-            def[i] = def[j];
-        }
-        for p in all_params() {
-            let mut out = vec![0.0; pts.len()];
-            if deform_f64(&any, &coords, &flat2(&def), &p, &mut out).is_ok() {
-                prop_assert!(out.iter().all(|x| x.is_finite()), "{name} {p:?}: non-finite point for the pose {def:?}");
-            }
-        }
-        Ok(())
+        let def = collapse(&cage.verts, &pairs);
+        finite_or_typed_error(&any, &coords, &flat2(&def), |p| format!("{name} {p:?}: non-finite point for the pose {def:?}"))
     });
 }
 
@@ -441,16 +416,7 @@ fn fully_collapsed_poses_give_finite_points() {
         prop_assume!(!pts2.is_empty());
         let coords2 = coords_f64(&any2, &pts2)?;
         let def2 = vec![DVec2::new(x, y); c2.len()];
-        for p in all_params() {
-            let mut out = vec![0.0; pts.len()];
-            if deform_f64(&any, &coords, &flat3(&def), &p, &mut out).is_ok() {
-                prop_assert!(out.iter().all(|v| v.is_finite()), "{n3} {p:?}: non-finite point for the cage collapsed to {:?}", def[0]);
-            }
-            let mut out = vec![0.0; pts2.len()];
-            if deform_f64(&any2, &coords2, &flat2(&def2), &p, &mut out).is_ok() {
-                prop_assert!(out.iter().all(|v| v.is_finite()), "{n2} {p:?}: non-finite point for the cage collapsed to {:?}", def2[0]);
-            }
-        }
-        Ok(())
+        finite_or_typed_error(&any, &coords, &flat3(&def), |p| format!("{n3} {p:?}: non-finite point for the cage collapsed to {:?}", def[0]))?;
+        finite_or_typed_error(&any2, &coords2, &flat2(&def2), |p| format!("{n2} {p:?}: non-finite point for the cage collapsed to {:?}", def2[0]))
     });
 }

@@ -1,4 +1,5 @@
-//! Shared 3D test cages (cube, icosphere, L-block) and a seeded RNG.
+//! Shared 3D test cages (cube, icosphere, L-block, the project's bar model), OBJ reading and
+//! a seeded RNG.
 #![allow(dead_code)]
 
 use glam::DVec3;
@@ -128,4 +129,46 @@ pub fn near_face_point(cage: &Cage3, rng: &mut SplitMix64, delta: f64) -> DVec3 
             return x;
         }
     }
+}
+
+/// Positions and faces of several cages as one cage input (indices offset per part).
+pub fn merged(parts: &[Cage3]) -> (Vec<f64>, Vec<u32>) {
+    let (mut pos, mut idx) = (Vec::new(), Vec::new());
+    for c in parts {
+        let base = (pos.len() / 3) as u32;
+        pos.extend(c.verts.iter().flat_map(|p| p.to_array()));
+        idx.extend(c.faces.iter().flat_map(|f| f.map(|i| i as u32 + base)));
+    }
+    (pos, idx)
+}
+
+/// Reads `v` and triangulated `f` records of an OBJ file.
+pub fn read_obj(path: &str) -> Option<(Vec<f64>, Vec<u32>)> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let (mut v, mut f) = (Vec::new(), Vec::new());
+    for line in text.lines() {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        match t.first() {
+            Some(&"v") => v.extend(t[1..4].iter().map(|x| x.parse::<f64>().unwrap())),
+            Some(&"f") => {
+                let idx: Vec<u32> = t[1..].iter().map(|x| x.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
+                for k in 1..idx.len() - 1 {
+                    f.extend([idx[0], idx[k], idx[k + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    Some((v, f))
+}
+
+/// The folder of the project's sample models (public/models).
+pub fn models_dir() -> String {
+    format!("{}/../public/models", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The project's 4:1 bar cage (public/models/bar.cage.obj).
+pub fn bar_cage() -> Cage3 {
+    let (pos, faces) = read_obj(&format!("{}/bar.cage.obj", models_dir())).expect("public/models/bar.cage.obj");
+    Cage3::new(&pos, &faces).unwrap()
 }

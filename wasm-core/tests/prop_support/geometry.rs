@@ -1,23 +1,15 @@
 //! Strategies for random cages and for test points inside them.
 #![allow(dead_code)]
 
+use crate::common::shapes3::{cube, icosphere};
 use glam::{DMat2, DMat3, DQuat, DVec2, DVec3};
 use proptest::prelude::*;
 use somigliana_core::cage2::Cage2;
 use somigliana_core::cage3::Cage3;
 use std::f64::consts::PI;
 
-pub fn flat2(v: &[DVec2]) -> Vec<f64> {
-    v.iter().flat_map(|p| [p.x, p.y]).collect()
-}
-
-pub fn flat3(v: &[DVec3]) -> Vec<f64> {
-    v.iter().flat_map(|p| p.to_array()).collect()
-}
-
-pub fn idx(f: &[[usize; 3]]) -> Vec<u32> {
-    f.iter().flat_map(|t| t.map(|i| i as u32)).collect()
-}
+pub use crate::common::shapes3::{face_size, indices as idx};
+pub use crate::common::{flat2, flat3};
 
 /// A random rotation (unit quaternion from a random axis and angle).
 pub fn rotation() -> impl Strategy<Value = DQuat> {
@@ -145,15 +137,15 @@ pub fn random_mesh() -> impl Strategy<Value = (String, Vec<DVec3>, Vec<[usize; 3
                 ("octahedron", v, f, true)
             }
             1 => {
-                let c = crate::common::shapes3::cube(DVec3::ZERO, DVec3::ONE);
+                let c = cube(DVec3::ZERO, DVec3::ONE);
                 ("box", c.verts, c.faces, true)
             }
             2 => {
-                let c = crate::common::shapes3::icosphere(1);
+                let c = icosphere(1);
                 ("icosphere", c.verts, c.faces, true)
             }
             _ => {
-                let c = crate::common::shapes3::icosphere(1);
+                let c = icosphere(1);
                 let v = c.verts.iter().zip(&radii).map(|(p, r)| *p * *r).collect();
                 ("star-shaped icosphere", v, c.faces, false)
             }
@@ -224,12 +216,6 @@ pub fn probe3_all(face: &'static [f64], corner: &'static [f64]) -> BoxedStrategy
         1 => (any::<Index>(), select(corner)).prop_map(|(vertex, delta)| Probe3::NearVertex { vertex, delta }),
     ]
     .boxed()
-}
-
-/// Longest edge of face k.
-pub fn face_size(cage: &Cage3, k: usize) -> f64 {
-    let [a, b, c] = cage.faces[k].map(|i| cage.verts[i]);
-    (b - a).length().max((c - b).length()).max((a - c).length())
 }
 
 /// Places the probes that fall strictly inside the cage: (point, δ or NaN for random points).
