@@ -521,6 +521,7 @@ test('editor: an invalid cage edit is drawn red with 1-based numbers and blocks 
   await settle();
   const box = { positions: await hook(() => window.__editor.cage()), faces: await hook(() => window.__editor.cageFaces()) };
   assert(box.positions.length / 3 === 26 && libraryCageError(box.positions, box.faces) === null, `the new box cage has ${box.positions.length / 3} vertices`);
+  await page.locator('#view').focus();
   await page.keyboard.press('Tab');
   await page.waitForFunction(() => !window.__editor.editing, null, { timeout: 10_000 });
   await settle();

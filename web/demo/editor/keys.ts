@@ -38,7 +38,8 @@ export function bindKeys(ed: Editor): void {
       frameSelection(ed);
     } else if (!mod && VIEW_KEYS[ev.key]) {
       viewFrom(ed, VIEW_KEYS[ev.key]);
-    } else if (!mod && key === 'tab') {
+    } else if (!mod && key === 'tab' && (t === document.body || t === ed.viewA.canvas)) {
+      // Only from the view (or nothing focused): elsewhere Tab moves the focus as usual.
       ev.preventDefault();
       if (ed.edit.active) ed.track(ed.edit.bind());
       else ed.edit.enter();
