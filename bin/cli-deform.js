@@ -140,7 +140,7 @@ function outsideMessage(cage, points, dim, start, end) {
 export async function runDeform(o, lib, libUrl, codes) {
   const module = await lib.compileWasm();
   await lib.init(module);
-  const mesh = scanMesh(o.mesh, lib.ObjError);
+  const mesh = scanMesh(o.mesh, lib);
   const cageObj = readObj(lib, o.cage);
   const c = cageFrom(lib, cageObj, o.cage);
   if (mesh.dim === 3 && c.dim === 2) throw new Error(`${o.mesh}: the mesh is 3D (non-zero z) but the cage ${o.cage} is 2D (all z = 0)`);

@@ -70,14 +70,12 @@ export function isVertexLine(line) {
   return /^\s*v\s/.test(line);
 }
 
-const NUMBER = /^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/;
-
 /**
- * Reads a mesh OBJ as the library's `parseObj` does (the same checks and messages, through
- * `ObjError`), keeping only what the CLI needs: the positions (xyz per vertex), whether every
- * z is 0, the number of lines and the SHA-256 of the file's bytes.
+ * Reads a mesh OBJ line by line through the library's `parseObjLine` (the checks and messages
+ * of `parseObj`), keeping only what the CLI needs: the positions (xyz per vertex), whether
+ * every z is 0, the number of lines and the SHA-256 of the file's bytes. `lib` is the library.
  */
-export function scanMesh(path, ObjError) {
+export function scanMesh(path, lib) {
   const hash = createHash('sha256');
   let reader;
   try {
@@ -89,55 +87,25 @@ export function scanMesh(path, ObjError) {
   let n = 0;
   let lineNo = 0;
   let flat = true;
-  const index = (tok, count) => {
-    const head = tok.split('/')[0];
-    if (!/^[-+]?\d+$/.test(head)) throw new ObjError(path, lineNo, `bad vertex index '${tok}'`);
-    const i = parseInt(head, 10);
-    if (i === 0) throw new ObjError(path, lineNo, `vertex index 0 is not valid (OBJ indices start at 1)`);
-    const idx = i > 0 ? i - 1 : count + i;
-    if (idx < 0 || idx >= count) {
-      throw new ObjError(path, lineNo, `vertex index ${i} refers to a vertex not defined before this line (${count} so far)`);
-    }
-  };
   try {
     for (let line = reader.next(); line !== null; line = reader.next()) {
       lineNo++;
-      const raw = line.replace(/#.*/, '').trim();
-      if (raw === '') continue;
-      const tok = raw.split(/\s+/);
-      const count = n / 3;
-      switch (tok[0]) {
-        case 'v': {
-          if (tok.length < 4) throw new ObjError(path, lineNo, `vertex needs 3 coordinates, found ${tok.length - 1}`);
-          if (n + 3 > pos.length) {
-            const grown = new Float64Array(2 * pos.length);
-            grown.set(pos);
-            pos = grown;
-          }
-          for (let k = 1; k <= 3; k++) {
-            const x = Number(tok[k]);
-            if (!Number.isFinite(x) || !NUMBER.test(tok[k])) throw new ObjError(path, lineNo, `bad vertex coordinate '${tok[k]}'`);
-            pos[n++] = x;
-          }
-          if (pos[n - 1] !== 0) flat = false;
-          break;
-        }
-        case 'f':
-          if (tok.length < 4) throw new ObjError(path, lineNo, `face needs at least 3 vertices, found ${tok.length - 1}`);
-          for (let k = 1; k < tok.length; k++) index(tok[k], count);
-          break;
-        case 'l':
-          if (tok.length < 3) throw new ObjError(path, lineNo, `line needs at least 2 vertices, found ${tok.length - 1}`);
-          for (let k = 1; k < tok.length; k++) index(tok[k], count);
-          break;
-        default:
-          break;
+      const r = lib.parseObjLine(line, n / 3, path, lineNo);
+      if (r === null || r.kind !== 'v') continue;
+      if (n + 3 > pos.length) {
+        const grown = new Float64Array(2 * pos.length);
+        grown.set(pos);
+        pos = grown;
       }
+      pos[n++] = r.x;
+      pos[n++] = r.y;
+      pos[n++] = r.z;
+      if (r.z !== 0) flat = false;
     }
   } finally {
     reader.close();
   }
-  if (n === 0) throw new ObjError(path, lineNo, 'no vertices (`v` records) found');
+  if (n === 0) throw new lib.ObjError(path, lineNo, 'no vertices (`v` records) found');
   return { positions: pos.slice(0, n), count: n / 3, dim: flat ? 2 : 3, lines: lineNo, sha256: hash.digest('hex') };
 }
 

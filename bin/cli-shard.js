@@ -118,7 +118,7 @@ export function runJoin(o, lib) {
         throw new Error(`${s.path}: made for another deformed cage (${s.header.pose.file}) than ${a.path} (${a.header.pose.file})`);
       }
     }
-    const mesh = scanMesh(o.mesh, lib.ObjError);
+    const mesh = scanMesh(o.mesh, lib);
     if (mesh.sha256 !== a.header.mesh.sha256) {
       throw new Error(`${o.mesh}: not the mesh the shards were made from (${a.header.mesh.file}; the file's SHA-256 differs)`);
     }

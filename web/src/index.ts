@@ -26,5 +26,5 @@ export {
   MVCDeformer3D,
 } from './deformers.js';
 export type { NamedDeformerOptions } from './deformers.js';
-export { parseObj, writeObj, objPositions, objTriangles, ObjError } from './obj.js';
-export type { ObjData } from './obj.js';
+export { parseObj, parseObjLine, writeObj, objPositions, objTriangles, ObjError } from './obj.js';
+export type { ObjData, ObjRecord } from './obj.js';

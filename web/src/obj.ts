@@ -32,6 +32,15 @@ export interface ObjData {
   text: string[];
 }
 
+/** The record of one OBJ line, as `parseObjLine` reads it. */
+export type ObjRecord =
+  /** A vertex: its x, y and z (a fourth number, w, is ignored). */
+  | { kind: 'v'; x: number; y: number; z: number }
+  /** A polygon (`f`) or polyline (`l`): its 0-based vertex indices. */
+  | { kind: 'f' | 'l'; indices: number[] };
+
+const NUMBER = /^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/;
+
 function parseIndex(tok: string, count: number, file: string, line: number): number {
   const head = tok.split('/')[0];
   if (!/^[-+]?\d+$/.test(head)) throw new ObjError(file, line, `bad vertex index '${tok}'`);
@@ -44,6 +53,40 @@ function parseIndex(tok: string, count: number, file: string, line: number): num
   return idx;
 }
 
+/**
+ * Reads one line of an OBJ file: a `v` record's coordinates, or an `f` or `l` record's 0-based
+ * vertex indices (checked against the `count` vertices defined before the line); `null` for
+ * a blank or comment line and for the records that are kept verbatim (vt, vn, g, o, s, usemtl,
+ * mtllib, …). `parseObj` reads a whole text with it, the CLI a file streamed line by line, so
+ * both check the same and say the same. A malformed record throws an `ObjError` naming `file`
+ * and `line` (1-based).
+ */
+export function parseObjLine(text: string, count: number, file: string, line: number): ObjRecord | null {
+  const raw = text.replace(/#.*/, '').trim();
+  if (raw === '') return null;
+  const tok = raw.split(/\s+/);
+  switch (tok[0]) {
+    case 'v': {
+      if (tok.length < 4) throw new ObjError(file, line, `vertex needs 3 coordinates, found ${tok.length - 1}`);
+      const xyz = [0, 0, 0];
+      for (let k = 1; k <= 3; k++) {
+        const x = Number(tok[k]);
+        if (!Number.isFinite(x) || !NUMBER.test(tok[k])) throw new ObjError(file, line, `bad vertex coordinate '${tok[k]}'`);
+        xyz[k - 1] = x;
+      }
+      return { kind: 'v', x: xyz[0], y: xyz[1], z: xyz[2] };
+    }
+    case 'f':
+      if (tok.length < 4) throw new ObjError(file, line, `face needs at least 3 vertices, found ${tok.length - 1}`);
+      return { kind: 'f', indices: tok.slice(1).map((t) => parseIndex(t, count, file, line)) };
+    case 'l':
+      if (tok.length < 3) throw new ObjError(file, line, `line needs at least 2 vertices, found ${tok.length - 1}`);
+      return { kind: 'l', indices: tok.slice(1).map((t) => parseIndex(t, count, file, line)) };
+    default:
+      return null;
+  }
+}
+
 /** Parses OBJ text. `file` is used in error messages. */
 export function parseObj(source: string, file = '<obj>'): ObjData {
   const text = source.split(/\r?\n/);
@@ -51,36 +94,10 @@ export function parseObj(source: string, file = '<obj>'): ObjData {
   const faces: number[][] = [];
   const lines: number[][] = [];
   for (let n = 0; n < text.length; n++) {
-    const lineNo = n + 1;
-    const raw = text[n].replace(/#.*/, '').trim();
-    if (raw === '') continue;
-    const tok = raw.split(/\s+/);
-    const count = pos.length / 3;
-    switch (tok[0]) {
-      case 'v': {
-        if (tok.length < 4) throw new ObjError(file, lineNo, `vertex needs 3 coordinates, found ${tok.length - 1}`);
-        for (let k = 1; k <= 3; k++) {
-          const x = Number(tok[k]);
-          if (!Number.isFinite(x) || !/^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/.test(tok[k])) {
-            throw new ObjError(file, lineNo, `bad vertex coordinate '${tok[k]}'`);
-          }
-          pos.push(x);
-        }
-        break;
-      }
-      case 'f': {
-        if (tok.length < 4) throw new ObjError(file, lineNo, `face needs at least 3 vertices, found ${tok.length - 1}`);
-        faces.push(tok.slice(1).map((t) => parseIndex(t, count, file, lineNo)));
-        break;
-      }
-      case 'l': {
-        if (tok.length < 3) throw new ObjError(file, lineNo, `line needs at least 2 vertices, found ${tok.length - 1}`);
-        lines.push(tok.slice(1).map((t) => parseIndex(t, count, file, lineNo)));
-        break;
-      }
-      default:
-        break; // vt, vn, g, o, s, usemtl, mtllib, …: kept verbatim, not interpreted
-    }
+    const r = parseObjLine(text[n], pos.length / 3, file, n + 1);
+    if (r === null) continue;
+    if (r.kind === 'v') pos.push(r.x, r.y, r.z);
+    else (r.kind === 'f' ? faces : lines).push(r.indices);
   }
   if (pos.length === 0) throw new ObjError(file, text.length, 'no vertices (`v` records) found');
   let flat = true;
