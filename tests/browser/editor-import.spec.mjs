@@ -300,6 +300,25 @@ test('editor: front / side / top views (1 / 3 / 7), frame selection (F) and fram
   assert((await dir()).every((x, k) => Math.abs(x - [0, 0, 1][k]) < 1e-3), 'the front view button does not look from +z');
 });
 
+test('editor: a named pose keeps the camera when the model stays in view, and frames it when it would leave', async () => {
+  await page.keyboard.press('Home');
+  await settle();
+  const at = await hook(() => window.__editor.camera());
+  await button('pose: twist').click();
+  await settle();
+  const still = await hook(() => window.__editor.camera());
+  assert((await outsideView(corners(await modelBox()))) === 0, 'the twisted model is not all in view');
+  assert(JSON.stringify(still) === JSON.stringify(at), 'the camera moved although the twisted model stays in view');
+  const box = await page.locator('#view').boundingBox();
+  await page.mouse.move(box.x + 300, box.y + 400);
+  for (let i = 0; i < 6; i++) await page.mouse.wheel(0, -400);
+  await settle();
+  assert((await outsideView(corners(await modelBox()))) > 0, 'zooming in did not take the model out of view');
+  await button('pose: bend').click();
+  await settle();
+  assert((await outsideView(corners(await modelBox()))) === 0, 'the bend pose is not framed although the model was out of view');
+});
+
 test('editor: the rest and the deformed cage export as OBJ', async () => {
   await button('pose: bend').click();
   await settle();

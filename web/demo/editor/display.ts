@@ -71,12 +71,31 @@ export function frameBox(ed: Editor, box: Box3, direction?: Vector3): void {
   ed.scheduleSave();
 }
 
-/** Frames the whole model: the mesh as drawn (deformed) and the cage. */
-export function frameAll(ed: Editor, direction?: Vector3): void {
+/** The box of the whole model: the mesh as drawn (deformed) and the cage. */
+function modelBox(ed: Editor): Box3 {
   const box = grow(new Box3(), ed.cagePos);
   const mesh = ed.viewA.target?.geometry.getAttribute('position');
   if (mesh) grow(box, mesh.array);
-  frameBox(ed, box, direction);
+  return box;
+}
+
+/** Frames the whole model. */
+export function frameAll(ed: Editor, direction?: Vector3): void {
+  frameBox(ed, modelBox(ed), direction);
+}
+
+/** Frames the whole model when some corner of its box is out of the free part of view A. */
+export function keepInView(ed: Editor): void {
+  frameCamera(ed);
+  ed.camera.updateMatrixWorld();
+  const box = modelBox(ed);
+  const v = new Vector3();
+  const w = ui.canvasA.clientWidth - 2 * panelShift(ed);
+  for (let c = 0; c < 8; c++) {
+    v.set(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z).project(ed.camera);
+    const x = ((v.x + 1) / 2) * ui.canvasA.clientWidth;
+    if (v.z > 1 || Math.abs(v.y) > 1 || x < 0 || x > w) return frameAll(ed);
+  }
 }
 
 /** Frames the selected cage vertices (the whole model when nothing is selected). */

@@ -6,7 +6,7 @@ import { SomiglianaError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import type { Editor } from './editor.ts';
 import { AUTO_DEFAULTS, autoCage, FACE_RANGE, OFFSET_RANGE } from './autocage.ts';
-import { frameAll, frameSelection, viewFrom } from './display.ts';
+import { frameAll, frameSelection, keepInView, viewFrom } from './display.ts';
 import { downloadCage, downloadGlb, downloadObj, downloadPose, rebuildAutoCage } from './files.ts';
 import { openImportDialog } from './importdialog.ts';
 import type { GizmoMode } from './gizmo.ts';
@@ -202,7 +202,13 @@ export class Panel {
     this.showAutoSliders(false);
     for (const c of [...this.poseFolder.controllers]) c.destroy();
     const poses: Record<string, () => void> = {};
-    for (const [name, p] of Object.entries(m.poses)) poses[name] = () => this.editor.setCage(p);
+    const ed = this.editor;
+    const pose = async (p: Float64Array): Promise<void> => {
+      ed.setCage(p);
+      await ed.calm();
+      keepInView(ed);
+    };
+    for (const [name, p] of Object.entries(m.poses)) poses[name] = () => ed.track(pose(p));
     for (const name of Object.keys(poses)) this.poseFolder.add(poses, name).name(`pose: ${name}`);
     this.poseFolder.show(Object.keys(poses).length > 0);
   }
