@@ -7,6 +7,7 @@ import { dirname, join } from 'node:path';
 import { UsageError } from './cli-common.js';
 import { parseDeform, runDeform } from './cli-deform.js';
 import { parseJoin, runJoin } from './cli-shard.js';
+import { parseCage, runCage } from './cli-cage.js';
 
 const USAGE = `usage: somigliana deform --mesh M.obj --cage C.obj --deformed-cage D.obj [D2.obj …] --out OUT
          [--method somigliana|green|mvc] [--nu 0.3] [--blend 0]
@@ -14,6 +15,7 @@ const USAGE = `usage: somigliana deform --mesh M.obj --cage C.obj --deformed-cag
          [--threads N] [--chunk POINTS] [--memory-limit BYTES] [--range START:END]
          [--quiet | --progress] [--json]
        somigliana join --mesh M.obj --out OUT.obj SHARD.obj [SHARD.obj …]
+       somigliana cage --mesh M.obj --out C.obj [--faces 200] [--offset 0] [--progress] [--json]
 
 deform moves the mesh's vertices by the move of the cage from C.obj to each deformed cage and
 writes OUT (same vertex order; every other line unchanged). A 2D cage is an OBJ with z = 0 given
@@ -33,7 +35,11 @@ method somigliana, nu 0.3, blend 0, bulging swept-volume, sigma 0, precision f64
   run would have written, byte for byte.
   A progress bar goes to stderr when it is a terminal and the run takes over a second;
   --progress always shows it (line by line when stderr is not a terminal), --quiet never.
-  --json prints figures to stdout, among them maxRSSBytes (the process's peak memory).`;
+  --json prints figures to stdout, among them maxRSSBytes (the process's peak memory).
+cage writes an automatic cage for any triangle mesh (holes, several parts and soups included):
+  closed, outward, free of self-intersections, every mesh vertex strictly inside, with --faces
+  (20 … 5000) ± 20 % triangles; --offset (0 … 0.25, a fraction of the mesh's bounding-box
+  diagonal) moves it out; use it as --cage for deform.`;
 
 function fail(message, code = 1) {
   process.stderr.write(`somigliana: ${message.split('\n')[0]}\n`);
@@ -55,6 +61,7 @@ try {
 const COMMANDS = {
   deform: { parse: parseDeform, run: (o) => runDeform(o, lib, libUrl, codes) },
   join: { parse: parseJoin, run: (o) => runJoin(o, lib) },
+  cage: { parse: parseCage, run: (o) => runCage(o, lib) },
 };
 
 async function main() {

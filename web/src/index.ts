@@ -26,5 +26,7 @@ export {
   MVCDeformer3D,
 } from './deformers.js';
 export type { NamedDeformerOptions } from './deformers.js';
+export { generateCage, generateCageSync, CageGenerationError } from './cagegen.js';
+export type { GenerateCageOptions, GeneratedCage } from './cagegen.js';
 export { parseObj, parseObjLine, writeObj, objPositions, objTriangles, ObjError } from './obj.js';
 export type { ObjData, ObjRecord } from './obj.js';

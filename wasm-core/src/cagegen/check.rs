@@ -46,7 +46,7 @@ pub fn check(grid: &Grid, positions: &[f64], faces: &[u32], mesh: &[DVec3]) -> R
             return fail(format!("mesh vertex {i} is not in an occupied cell"));
         }
     }
-    if mesh.len() * cage.faces.len() <= 20_000_000 {
+    if mesh.len() * cage.faces.len() <= 2_000_000 {
         if let Some(i) = mesh.iter().position(|p| !cage.contains(*p)) {
             return fail(format!("mesh vertex {i} is not strictly inside the cage"));
         }

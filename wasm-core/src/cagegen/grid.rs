@@ -184,30 +184,33 @@ impl Grid {
         let [nx, ny, nz] = self.n;
         let mut occ = self.core.clone();
         if k > 0 {
-            let r = k as i64;
-            let mut ball = Vec::new();
-            for dz in -r..=r {
-                for dy in -r..=r {
-                    for dx in -r..=r {
-                        if dx * dx + dy * dy + dz * dz <= r * r {
-                            ball.push((dx, dy, dz));
-                        }
+            // Squared distance (in cells) from each cell centre to the nearest core cell centre,
+            // by the separable transform of Felzenszwalb and Huttenlocher (*Distance transforms
+            // of sampled functions*, Theory of Computing 8, 2012), one axis after the other.
+            let mut d: Vec<f64> = self.core.iter().map(|&c| if c { 0.0 } else { 1e30 }).collect();
+            let strides = [1, nx, nx * ny];
+            for axis in 0..3 {
+                let len = self.n[axis];
+                let stride = strides[axis];
+                let mut line = vec![0.0; len];
+                let mut out = vec![0.0; len];
+                let mut v = vec![0usize; len];
+                let mut z = vec![0.0; len + 1];
+                let others: Vec<usize> = (0..nx * ny * nz).filter(|&i| (i / stride) % len == 0).collect();
+                for base in others {
+                    for (j, l) in line.iter_mut().enumerate() {
+                        *l = d[base + j * stride];
+                    }
+                    edt_1d(&line, &mut out, &mut v, &mut z);
+                    for (j, o) in out.iter().enumerate() {
+                        d[base + j * stride] = *o;
                     }
                 }
             }
-            for z in 0..nz {
-                for y in 0..ny {
-                    for x in 0..nx {
-                        if !self.core[self.index(x, y, z)] || !self.on_core_border(x, y, z) {
-                            continue;
-                        }
-                        for &(dx, dy, dz) in &ball {
-                            let (xx, yy, zz) = (x as i64 + dx, y as i64 + dy, z as i64 + dz);
-                            if xx >= 0 && yy >= 0 && zz >= 0 && (xx as usize) < nx && (yy as usize) < ny && (zz as usize) < nz {
-                                occ[self.index(xx as usize, yy as usize, zz as usize)] = true;
-                            }
-                        }
-                    }
+            let r2 = (k * k) as f64;
+            for (o, di) in occ.iter_mut().zip(&d) {
+                if *di <= r2 {
+                    *o = true;
                 }
             }
         }
@@ -260,24 +263,6 @@ impl Grid {
         self.solid = outside.iter().map(|o| !o).collect();
     }
 
-    /// A core cell with a 6-neighbour that is not core (only those need dilating).
-    fn on_core_border(&self, x: usize, y: usize, z: usize) -> bool {
-        let [nx, ny, nz] = self.n;
-        let c = |x: usize, y: usize, z: usize| self.core[self.index(x, y, z)];
-        x == 0
-            || y == 0
-            || z == 0
-            || x + 1 == nx
-            || y + 1 == ny
-            || z + 1 == nz
-            || !c(x - 1, y, z)
-            || !c(x + 1, y, z)
-            || !c(x, y - 1, z)
-            || !c(x, y + 1, z)
-            || !c(x, y, z - 1)
-            || !c(x, y, z + 1)
-    }
-
     /// Does the closed triangle meet a solid cell (closed box)? Needs [`Grid::index_solid`].
     pub fn triangle_hits_solid(&self, t: [DVec3; 3]) -> bool {
         let (lo, hi) = self.cell_range(t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
@@ -308,6 +293,40 @@ impl Grid {
             }
         }
         false
+    }
+}
+
+/// The 1D squared distance transform `out[q] = min_p (q − p)² + f[p]` (lower envelope of
+/// parabolas, Felzenszwalb–Huttenlocher).
+fn edt_1d(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+    let n = f.len();
+    let mut k = 0usize;
+    v[0] = 0;
+    z[0] = f64::NEG_INFINITY;
+    z[1] = f64::INFINITY;
+    for q in 1..n {
+        loop {
+            let p = v[k];
+            let s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
+            // z[0] = −∞, so k never drops below 0.
+            if s <= z[k] {
+                k -= 1;
+                continue;
+            }
+            k += 1;
+            v[k] = q;
+            z[k] = s;
+            z[k + 1] = f64::INFINITY;
+            break;
+        }
+    }
+    k = 0;
+    for q in 0..n {
+        while z[k + 1] < q as f64 {
+            k += 1;
+        }
+        let p = v[k];
+        out[q] = (q as f64 - p as f64).powi(2) + f[p];
     }
 }
 

@@ -176,6 +176,8 @@ pub struct CageJob {
     resolution: usize,
     /// Dilation of the occupancy (fine cells), from the offset.
     dilation: usize,
+    /// Extraction cells are this many occupancy cells wide.
+    factor: usize,
     /// Gap (coarse cells) between the occupancy and the extracted surface.
     gap: usize,
     attempts: usize,
@@ -231,7 +233,10 @@ impl CageJob {
         let resolution = resolution_for(options.faces);
         let h = longest / (resolution * FACTOR) as f64;
         let dilation = (options.offset * diag / h).round() as usize;
-        let grid = Grid::new(lo, hi, h, dilation + FACTOR * (MAX_ATTEMPTS + 3));
+        // A large offset rounds the cage anyway: extract on cells of about a third of it, so
+        // the surface to simplify does not grow with the offset.
+        let factor = FACTOR.max(dilation / 3);
+        let grid = Grid::new(lo, hi, h, dilation + factor * (MAX_ATTEMPTS + 3));
         Ok(CageJob {
             verts,
             tris,
@@ -240,6 +245,7 @@ impl CageJob {
             grid,
             resolution,
             dilation,
+            factor,
             gap: 1,
             attempts: 0,
             surface_faces: 0,
@@ -268,7 +274,7 @@ impl CageJob {
                     self.grid.fill(self.dilation);
                     self.grid.index_solid();
                 }
-                let mut coarse = self.grid.coarsened(FACTOR);
+                let mut coarse = self.grid.coarsened(self.factor);
                 coarse.fill(self.gap);
                 let s = surface::extract(&coarse);
                 self.surface_faces = s.faces.len();
@@ -282,6 +288,7 @@ impl CageJob {
                         self.gap += 1;
                         self.stage = Stage::Fill;
                     } else {
+                        simp.shrink(&self.grid, self.factor as f64 * self.grid.h, 3);
                         let (v, f) = simp.compact();
                         let positions: Vec<f64> = v.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
                         let faces: Vec<u32> = f.iter().flat_map(|t| *t).collect();

@@ -200,6 +200,29 @@ fn separated(pos: &[DVec3], t: [u32; 3], g: [u32; 3], tol: f64) -> bool {
     false
 }
 
+/// The vertices of `g` not in `shared` lie strictly on one side of the plane through `o`
+/// with unit normal `n`, farther than `tol` (a zero normal decides nothing).
+#[inline]
+fn one_side(n: DVec3, o: DVec3, g: [u32; 3], shared: &[u32; 3], pos: &[DVec3], tol: f64) -> bool {
+    if n == DVec3::ZERO {
+        return false;
+    }
+    let (mut plus, mut minus, mut others) = (0, 0, 0);
+    for &w in &g {
+        if shared.contains(&w) {
+            continue;
+        }
+        others += 1;
+        let d = n.dot(pos[w as usize] - o);
+        if d > tol {
+            plus += 1;
+        } else if d < -tol {
+            minus += 1;
+        }
+    }
+    others > 0 && (plus == others || minus == others)
+}
+
 /// The simplifier's state; [`Simplifier::run`] works in slices.
 pub struct Simplifier {
     pub pos: Vec<DVec3>,
@@ -212,9 +235,15 @@ pub struct Simplifier {
     heap: BinaryHeap<Cand>,
     buckets: Buckets,
     face_bucket: Vec<([usize; 3], [usize; 3])>,
+    /// Unit normal of each face as last listed in the buckets.
+    normal: Vec<DVec3>,
     mark: Vec<u32>,
     mark_id: u32,
     pub live_faces: usize,
+    /// Size of the region the buckets cover (from the grid origin).
+    extent: DVec3,
+    /// Live faces when the buckets were last sized.
+    bucket_faces: usize,
     pub initial_faces: usize,
     pub target: usize,
     tol: f64,
@@ -243,14 +272,8 @@ impl Simplifier {
                 quad[i as usize] = quad[i as usize].add(&q);
             }
         }
-        let bsize = 6.0 * grid.h;
-        let ext = DVec3::new(grid.n[0] as f64, grid.n[1] as f64, grid.n[2] as f64) * grid.h;
-        let bn = [
-            ((ext.x / bsize).ceil() as usize).max(1),
-            ((ext.y / bsize).ceil() as usize).max(1),
-            ((ext.z / bsize).ceil() as usize).max(1),
-        ];
-        let buckets = Buckets { origin: grid.origin, size: bsize, n: bn, lists: vec![Vec::new(); bn[0] * bn[1] * bn[2]] };
+        let buckets = Buckets { origin: grid.origin, size: 1.0, n: [1, 1, 1], lists: Vec::new() };
+        let extent = DVec3::new(grid.n[0] as f64, grid.n[1] as f64, grid.n[2] as f64) * grid.h;
         let nf = faces.len();
         let mut s = Simplifier {
             pos: verts,
@@ -263,9 +286,12 @@ impl Simplifier {
             heap: BinaryHeap::new(),
             buckets,
             face_bucket: vec![([0; 3], [0; 3]); nf],
+            normal: vec![DVec3::ZERO; nf],
             mark: vec![0; nf],
             mark_id: 0,
             live_faces: nf,
+            bucket_faces: nf,
+            extent: DVec3::ZERO,
             initial_faces: nf,
             target,
             tol: 1e-7 * diag,
@@ -274,9 +300,8 @@ impl Simplifier {
             rounds: 0,
             done: nf <= target,
         };
-        for f in 0..nf {
-            s.bucket_insert(f);
-        }
+        s.extent = extent;
+        s.rebuild_buckets();
         s.fill_queue();
         s
     }
@@ -285,8 +310,33 @@ impl Simplifier {
         [self.pos[f[0] as usize], self.pos[f[1] as usize], self.pos[f[2] as usize]]
     }
 
+    /// Sizes the buckets to the faces (edge about 2.5 mean face edges, at most 96 per axis)
+    /// and lists every live face again. Called at the start and whenever the face count
+    /// has halved, so a query meets a few dozen faces whatever their size.
+    fn rebuild_buckets(&mut self) {
+        let (mut area, mut count) = (0.0, 0usize);
+        for f in 0..self.faces.len() {
+            if self.face_alive[f] {
+                let t = self.tri(self.faces[f]);
+                area += 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length();
+                count += 1;
+            }
+        }
+        let edge = (4.0 / 3f64.sqrt() * area / count.max(1) as f64).sqrt();
+        let size = (2.5 * edge).max(self.extent.max_element() / 96.0);
+        let n = [0, 1, 2].map(|k| ((self.extent[k] / size).ceil() as usize).max(1));
+        self.buckets = Buckets { origin: self.buckets.origin, size, n, lists: vec![Vec::new(); n[0] * n[1] * n[2]] };
+        for f in 0..self.faces.len() {
+            if self.face_alive[f] {
+                self.bucket_insert(f);
+            }
+        }
+        self.bucket_faces = self.live_faces;
+    }
+
     fn bucket_insert(&mut self, f: usize) {
         let t = self.tri(self.faces[f]);
+        self.normal[f] = (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero();
         let d = DVec3::splat(self.tol);
         let r = self.buckets.range(t[0].min(t[1]).min(t[2]) - d, t[0].max(t[1]).max(t[2]) + d);
         self.face_bucket[f] = r;
@@ -369,6 +419,9 @@ impl Simplifier {
             }
             if self.try_collapse(grid, u, v) {
                 self.progress_in_round += 1;
+                if 2 * self.live_faces <= self.bucket_faces {
+                    self.rebuild_buckets();
+                }
                 if self.live_faces <= self.target {
                     self.done = true;
                 }
@@ -534,9 +587,15 @@ impl Simplifier {
                     }
                 }
             });
+            let nt = (tr[1] - tr[0]).cross(tr[2] - tr[0]).normalize_or_zero();
             for g in cands {
                 let gf = self.faces[g as usize];
                 let gt = self.tri(gf);
+                // Quick plane tests first: the unshared vertices of one face strictly on one
+                // side of the other's plane (normals cached; `g` does not hold the moved vertex).
+                if one_side(nt, tr[0], gf, t, &self.pos, self.tol) || one_side(self.normal[g as usize], gt[0], *t, &gf, &self.pos, self.tol) {
+                    continue;
+                }
                 if gt[0].min(gt[1]).min(gt[2]).cmple(hi).all()
                     && lo.cmple(gt[0].max(gt[1]).max(gt[2])).all()
                     && !separated(&self.pos, *t, gf, self.tol)
@@ -589,6 +648,43 @@ impl Simplifier {
         self.stamp[keep] = self.stamp[keep].wrapping_add(1);
         for w in self.neighbours(keep) {
             self.push_edge(keep as u32, w);
+        }
+    }
+
+    /// Pulls the vertices in: each live vertex moves against its area-weighted normal by the
+    /// largest of `step`, `step/2`, `step/4`, `step/8` that keeps every constraint of a
+    /// collapse (no flip or sliver, out of the solid cells, no part of the solid changing
+    /// sides, no intersection), `passes` times over all vertices in index order. The
+    /// quadric fit keeps the surface near where it was extracted, a cell or so out from the
+    /// occupancy; this closes most of that gap (a step of the shrinking flow of Sacht et al.
+    /// 2015, done as constrained vertex moves).
+    pub fn shrink(&mut self, grid: &Grid, step: f64, passes: usize) {
+        for _ in 0..passes {
+            for v in 0..self.pos.len() {
+                if !self.v_alive[v] {
+                    continue;
+                }
+                let mut n = DVec3::ZERO;
+                for &f in &self.vfaces[v] {
+                    let t = self.tri(self.faces[f as usize]);
+                    n += (t[1] - t[0]).cross(t[2] - t[0]);
+                }
+                let Some(n) = n.try_normalize() else { continue };
+                let ring = self.vfaces[v].clone();
+                for k in 0..4 {
+                    let p = self.pos[v] - n * (step * 0.5f64.powi(k));
+                    if self.collapse_ok(grid, v, v, p, &ring, &ring, &[], |f| f) {
+                        for &f in &ring {
+                            self.bucket_remove(f as usize);
+                        }
+                        self.pos[v] = p;
+                        for &f in &ring {
+                            self.bucket_insert(f as usize);
+                        }
+                        break;
+                    }
+                }
+            }
         }
     }
 

@@ -25,6 +25,7 @@ use crate::store::Coordinates;
 use std::borrow::Cow;
 use wasm_bindgen::prelude::*;
 
+mod cagegen;
 mod pose2;
 
 fn js_err(e: Error) -> JsError {
