@@ -9,7 +9,7 @@
 mod common;
 
 use common::shapes3::{bar_cage, models_dir, read_obj};
-use common::{flat3 as flat, Rng};
+use common::{bounds3, flat3 as flat, Rng};
 use glam::{DQuat, DVec3};
 use somigliana_core::cage3::Cage3;
 use somigliana_core::coords::somigliana3::{face_kn, recombine, somigliana3_point};
@@ -24,11 +24,7 @@ fn cube_cage() -> Cage3 {
 }
 
 fn random_inside(cage: &Cage3, rng: &mut Rng, n: usize) -> Vec<f64> {
-    let (mut lo, mut hi) = (cage.verts[0], cage.verts[0]);
-    for p in &cage.verts {
-        lo = lo.min(*p);
-        hi = hi.max(*p);
-    }
+    let (lo, hi) = bounds3(&cage.verts);
     let mut out = Vec::new();
     while out.len() < 3 * n {
         let p = DVec3::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y), rng.range(lo.z, hi.z));

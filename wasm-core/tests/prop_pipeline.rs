@@ -91,11 +91,7 @@ fn cage3() -> impl Strategy<Value = (String, Cage3)> {
 /// Points of `samples` (unit-box coordinates) mapped into the cage's box, kept if inside and
 /// at least 1e-3 of the cage size from the boundary.
 fn inside3(cage: &Cage3, samples: &[(f64, f64, f64)]) -> Vec<f64> {
-    let (mut lo, mut hi) = (cage.verts[0], cage.verts[0]);
-    for p in &cage.verts {
-        lo = lo.min(*p);
-        hi = hi.max(*p);
-    }
+    let (lo, hi) = bounds3(&cage.verts);
     samples
         .iter()
         .map(|(u, v, w)| lo + (hi - lo) * DVec3::new(*u, *v, *w))

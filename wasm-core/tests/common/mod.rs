@@ -67,6 +67,16 @@ pub fn flat3(v: &[glam::DVec3]) -> Vec<f64> {
     v.iter().flat_map(|p| [p.x, p.y, p.z]).collect()
 }
 
+/// The corners (lo, hi) of the bounding box of `v`.
+pub fn bounds2(v: &[DVec2]) -> (DVec2, DVec2) {
+    v.iter().fold((v[0], v[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+}
+
+/// The corners (lo, hi) of the bounding box of `v`.
+pub fn bounds3(v: &[glam::DVec3]) -> (glam::DVec3, glam::DVec3) {
+    v.iter().fold((v[0], v[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+}
+
 /// Test polygons: (name, counter-clockwise vertices).
 pub fn polygons() -> Vec<(&'static str, Vec<DVec2>)> {
     let square = vec![DVec2::new(0.0, 0.0), DVec2::new(2.0, 0.0), DVec2::new(2.0, 2.0), DVec2::new(0.0, 2.0)];

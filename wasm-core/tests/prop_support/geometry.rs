@@ -9,7 +9,7 @@ use somigliana_core::cage3::Cage3;
 use std::f64::consts::PI;
 
 pub use crate::common::shapes3::{face_size, indices as idx};
-pub use crate::common::{flat2, flat3};
+pub use crate::common::{bounds2, bounds3, flat2, flat3};
 
 /// A random rotation (unit quaternion from a random axis and angle).
 pub fn rotation() -> impl Strategy<Value = DQuat> {
@@ -103,11 +103,7 @@ pub fn probe2(deltas: &'static [f64]) -> impl Strategy<Value = Probe2> {
 
 /// Places the probes that fall strictly inside the cage: (point, δ or NaN for random points).
 pub fn place2(cage: &Cage2, probes: &[Probe2]) -> Vec<(DVec2, f64)> {
-    let (mut lo, mut hi) = (cage.verts[0], cage.verts[0]);
-    for p in &cage.verts {
-        lo = lo.min(*p);
-        hi = hi.max(*p);
-    }
+    let (lo, hi) = bounds2(&cage.verts);
     probes
         .iter()
         .map(|pr| match pr {
@@ -220,11 +216,7 @@ pub fn probe3_all(face: &'static [f64], corner: &'static [f64]) -> BoxedStrategy
 
 /// Places the probes that fall strictly inside the cage: (point, δ or NaN for random points).
 pub fn place3(cage: &Cage3, probes: &[Probe3]) -> Vec<(DVec3, f64)> {
-    let (mut lo, mut hi) = (cage.verts[0], cage.verts[0]);
-    for p in &cage.verts {
-        lo = lo.min(*p);
-        hi = hi.max(*p);
-    }
+    let (lo, hi) = bounds3(&cage.verts);
     let normals = cage.normals_of(&cage.verts);
     probes
         .iter()
