@@ -5,7 +5,7 @@
 // and the message (1-based numbers) shows in #cage-status. Binding (the precompute) starts only
 // from a valid cage. Outside the mode, a pose whose cage is no valid cage (it self-intersects,
 // say) is allowed and shown as a warning, its faces in amber.
-import { SomiglianaError } from '../../src/index.ts';
+import { CageError, SomiglianaError } from '../../src/index.ts';
 import { checkCage, checkPose, pointsOutside } from './cagecheck.ts';
 import type { CageOrigin, CageProblem } from './cagecheck.ts';
 import type { Editor } from './editor.ts';
@@ -159,7 +159,8 @@ export class CageEdit {
     if (!m || !this.active) return true;
     this.validate();
     if (this.problem) {
-      showError(new SomiglianaError(this.problem.code, `Binding needs a valid cage. ${this.problem.message}`));
+      const { code, message } = this.problem;
+      showError(code === 'points-outside' ? new SomiglianaError(code, `Binding needs a valid cage. ${message}`) : new CageError(code, `Binding needs a valid cage. ${message}`));
       return false;
     }
     if (!this.changed) {

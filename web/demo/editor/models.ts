@@ -1,6 +1,6 @@
 // The editor's models: the sample models listed in /models/index.json, and imported ones,
 // each a mesh with its validated cage (and, for the samples, named cage poses).
-import { Cage, parseObj, objPositions, SomiglianaError } from '../../src/index.ts';
+import { Cage, CageError, parseObj, objPositions, SomiglianaError } from '../../src/index.ts';
 import { checkCage, faceRecords, pointsOutside } from './cagecheck.ts';
 import type { CageOrigin } from './cagecheck.ts';
 import { ImportError, objToArrays } from './io.ts';
@@ -88,7 +88,7 @@ export async function loadBuiltin(info: ModelInfo): Promise<Model> {
 /** `Cage.mesh` of a cage, its error renumbered 1-based and naming the file (`origin`). */
 export function validCage(c: MeshArrays, origin: CageOrigin): Cage {
   const r = checkCage(c.positions, c.faces, origin);
-  if ('problem' in r) throw new SomiglianaError(r.problem.code, r.problem.message);
+  if ('problem' in r) throw new CageError(r.problem.code, r.problem.message);
   return r.cage;
 }
 
