@@ -9,7 +9,7 @@ import { basename, dirname, join } from 'node:path';
 import { Worker } from 'node:worker_threads';
 import { UsageError, cageFrom, libraryCage, number, readObj, reorder, size, whole } from './cli-common.js';
 import { chunkEngine } from './cli-engine.js';
-import { BufferedWriter, MeshWriter, positionsIn, scanMesh } from './cli-obj.js';
+import { BufferedWriter, MeshWriter, scanMesh } from './cli-obj.js';
 import { Progress } from './cli-progress.js';
 import { runHash, poseHash, shardHeader } from './cli-shard.js';
 
@@ -153,7 +153,7 @@ export async function runDeform(o, lib, libUrl, codes) {
     if (dim === 2 && d.dim !== 2) throw new Error(`${path}: a deformed 2D cage must have z = 0 for every vertex`);
     return reorder(lib.objPositions(d, dim), c.order, dim);
   });
-  const points = positionsIn(mesh.positions, dim);
+  const points = lib.objPositions(mesh, dim);
   const n = mesh.count;
   const [start, end] = o.range ?? [0, n];
   if (end > n) throw new Error(`--range ${start}:${end} is not within the ${n} points of ${o.mesh}`);

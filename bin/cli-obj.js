@@ -109,18 +109,6 @@ export function scanMesh(path, lib) {
   return { positions: pos.slice(0, n), count: n / 3, dim: flat ? 2 : 3, lines: lineNo, sha256: hash.digest('hex') };
 }
 
-/** Flat positions of `dim` per vertex from xyz. */
-export function positionsIn(xyz, dim) {
-  if (dim === 3) return xyz;
-  const n = xyz.length / 3;
-  const out = new Float64Array(2 * n);
-  for (let i = 0; i < n; i++) {
-    out[2 * i] = xyz[3 * i];
-    out[2 * i + 1] = xyz[3 * i + 1];
-  }
-  return out;
-}
-
 /** The `v` records of flat points (`dim` per point), as `writeObj` writes them, each ending in `\n`. */
 export function vertexLines(points, dim) {
   const f = (x) => x.toPrecision(12);

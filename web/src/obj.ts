@@ -130,8 +130,8 @@ export function writeObj(data: ObjData, positions: ArrayLike<number>, dim: 2 | 3
   return out.join('\n');
 }
 
-/** Flat xyz or xy positions from OBJ data. */
-export function objPositions(data: ObjData, dim: 2 | 3): Float64Array {
+/** Flat xyz or xy positions from OBJ data (xyz itself for `dim` 3). */
+export function objPositions(data: Pick<ObjData, 'positions'>, dim: 2 | 3): Float64Array {
   if (dim === 3) return data.positions;
   const n = data.positions.length / 3;
   const out = new Float64Array(2 * n);
