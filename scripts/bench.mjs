@@ -199,4 +199,7 @@ for (const c of cases) {
 // ---------------------------------------------------------------- CLI (scripts/bench-cli.mjs)
 results.cli = await (await import('./bench-cli.mjs')).benchCli({ root, lib, say, quick });
 
+// ---------------------------------------------------------------- automatic cages (scripts/bench-cage.mjs)
+results.cage = await (await import('./bench-cage.mjs')).benchCage({ root, lib, say, quick });
+
 if (json) process.stdout.write(`${JSON.stringify(results, null, 2)}\n`);

@@ -5,7 +5,8 @@
 //! within ±20 % of the target; the genus of each component from its Euler characteristic;
 //! far-apart components in separate cage parts; two runs bit-identical. Meshes: the
 //! project's models (public/models), meshes with holes (an open tube, a sphere with a hole),
-//! two far spheres, a torus, and the horse of ../shared/data when present.
+//! two far spheres, two crossing spheres with a non-manifold fin, a single triangle, a torus,
+//! and the horse of ../shared/data when present.
 
 use glam::DVec3;
 use somigliana_core::cagegen::{generate_cage, CageGenError, CageJob, CageOptions, GeneratedCage};
@@ -275,6 +276,22 @@ fn far_components_get_separate_parts() {
     f.extend(f2.iter().map(|i| i + base));
     let two = (v, f);
     assert_eq!(check("two spheres", &two, &run(&two, 100), 100), vec![0, 0]);
+}
+
+#[test]
+fn self_intersecting_and_non_manifold_input() {
+    // Two spheres that cross each other: one cage around their union.
+    let (mut v, mut f) = sphere(DVec3::ZERO, 1.0, 16, 24);
+    let (v2, f2) = sphere(DVec3::new(1.2, 0.3, 0.0), 1.0, 16, 24);
+    let base = (v.len() / 3) as u32;
+    v.extend(v2);
+    f.extend(f2.iter().map(|i| i + base));
+    // A "book" of three triangles on one edge (non-manifold), sticking out of the union.
+    let base = (v.len() / 3) as u32;
+    v.extend([0.0, 0.0, 0.8, 0.0, 0.0, 1.6, 1.0, 0.0, 1.2, -0.6, 0.8, 1.2, -0.6, -0.8, 1.2]);
+    f.extend([base, base + 1, base + 2, base, base + 1, base + 3, base, base + 1, base + 4]);
+    let m = (v, f);
+    assert_eq!(check("crossing spheres and a book", &m, &run(&m, 120), 120), vec![0]);
 }
 
 #[test]
