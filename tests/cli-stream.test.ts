@@ -6,7 +6,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, init, objTriangles, parseObj, writeObj } from '../web/src/index.ts';
-import { rng, runCli, writeIn } from './helpers.ts';
+import { expectCliError, rng, runCli, writeIn } from './helpers.ts';
 import type { DeformParams, Method } from '../web/src/index.ts';
 
 const MODELS = join(import.meta.dirname, '..', 'public', 'models');
@@ -127,9 +127,7 @@ describe('chunks and threads give the bytes of the whole-matrix run', () => {
     write('far.obj', lines.join('\n'));
     for (const [threads, chunk] of [['1', '64'], ['2', '1'], ['2', '700']]) {
       const r = cli('deform', '--mesh', 'far.obj', '--cage', 'cage.obj', '--deformed-cage', POSES[0], '--out', 'far-out.obj', '--threads', threads, '--chunk', chunk);
-      expect(r.code).toBe(1);
-      expect(r.err.trim().split('\n')).toHaveLength(1);
-      expect(r.err).toMatch(/2 of 1500 points lie outside or on the cage \(first: 700, 1400\)/);
+      expectCliError(r, 1, /2 of 1500 points lie outside or on the cage \(first: 700, 1400\)/);
     }
     expect(readdirSync(dir).filter((f) => f.startsWith('far-out'))).toEqual([]);
   });
@@ -216,17 +214,13 @@ describe('shards (--range) and join', () => {
     for (const [name, shards, msg] of cases) {
       it(name, () => {
         const r = cli('join', '--mesh', 'mesh.obj', '--out', 'bad-join.obj', ...shards);
-        expect(r.code).toBe(1);
-        expect(r.err.trim().split('\n')).toHaveLength(1);
-        expect(r.err).toMatch(msg);
+        expectCliError(r, 1, msg);
         expect(existsSync(join(dir, 'bad-join.obj'))).toBe(false);
       });
     }
     it('another mesh than the shards were made from', () => {
       const r = cli('join', '--mesh', 'other-mesh.obj', '--out', 'bad-join.obj', 'j0.obj', 'j1.obj');
-      expect(r.code).toBe(1);
-      expect(r.err.trim().split('\n')).toHaveLength(1);
-      expect(r.err).toMatch(/other-mesh\.obj: not the mesh the shards were made from \(mesh\.obj; the file's SHA-256 differs\)/);
+      expectCliError(r, 1, /other-mesh\.obj: not the mesh the shards were made from \(mesh\.obj; the file's SHA-256 differs\)/);
     });
     it('usage errors', () => {
       for (const [args, msg] of [
@@ -236,9 +230,7 @@ describe('shards (--range) and join', () => {
         [['--mesh', 'mesh.obj', '--out', 'x.obj', '--frob', 'j0.obj'], /unknown option '--frob' for join/],
       ] as [string[], RegExp][]) {
         const r = cli('join', ...args);
-        expect(r.code).toBe(2);
-        expect(r.err.trim().split('\n')).toHaveLength(1);
-        expect(r.err).toMatch(msg);
+        expectCliError(r, 2, msg);
       }
     });
   });
@@ -306,9 +298,7 @@ describe('bad --threads, --chunk, --range and --out values: one line, exit statu
   for (const [name, extra, msg, code] of cases) {
     it(name, () => {
       const r = cli(...args, ...extra);
-      expect(r.code).toBe(code);
-      expect(r.err.trim().split('\n')).toHaveLength(1);
-      expect(r.err).toMatch(msg);
+      expectCliError(r, code, msg);
     });
   }
   it('one --out file for several poses, or two poses on one file', () => {
@@ -316,9 +306,7 @@ describe('bad --threads, --chunk, --range and --out values: one line, exit statu
     expect(r.code).toBe(2);
     expect(r.err).toMatch(/--out 'x\.obj' names one file but 2 deformed cages were given; name a folder or a pattern/);
     const s = cli(...base, '--deformed-cage', POSES[0], POSES[0], '--out', 'y_{name}.obj');
-    expect(s.code).toBe(2);
-    expect(s.err.trim().split('\n')).toHaveLength(1);
-    expect(s.err).toMatch(/gives the same file y_bar\.pose-bend\.obj for bar\.pose-bend\.obj and bar\.pose-bend\.obj/);
+    expectCliError(s, 2, /gives the same file y_bar\.pose-bend\.obj for bar\.pose-bend\.obj and bar\.pose-bend\.obj/);
   });
 });
 

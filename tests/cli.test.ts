@@ -4,7 +4,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, init, parseObj } from '../web/src/index.ts';
-import { runCli, writeIn } from './helpers.ts';
+import { expectCliError, runCli, writeIn } from './helpers.ts';
 
 let dir: string;
 
@@ -118,9 +118,7 @@ describe('CLI errors: non-zero exit and one line naming the file, the line and w
     it(`mesh with ${name}`, () => {
       write('bad.obj', text);
       const r = cli('deform', '--mesh', 'bad.obj', '--cage', 'cage.obj', '--deformed-cage', 'def.obj', '--out', 'x.obj');
-      expect(r.code).toBe(1);
-      expect(r.err.trim().split('\n')).toHaveLength(1);
-      expect(r.err).toMatch(msg);
+      expectCliError(r, 1, msg);
     });
   }
 
@@ -142,9 +140,7 @@ describe('CLI errors: non-zero exit and one line naming the file, the line and w
       write('badcage.obj', text);
       write('baddef.obj', text);
       const r = cli('deform', '--mesh', 'mesh.obj', '--cage', 'badcage.obj', '--deformed-cage', 'baddef.obj', '--out', 'x.obj');
-      expect(r.code).toBe(1);
-      expect(r.err.trim().split('\n')).toHaveLength(1);
-      expect(r.err).toMatch(msg);
+      expectCliError(r, 1, msg);
     });
   }
 

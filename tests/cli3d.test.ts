@@ -5,7 +5,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Cage, CageDeformer, init, objTriangles, parseObj } from '../web/src/index.ts';
-import { runCli, writeIn } from './helpers.ts';
+import { expectCliError, runCli, writeIn } from './helpers.ts';
 import type { DeformParams, Method } from '../web/src/index.ts';
 
 const MODELS = join(import.meta.dirname, '..', 'public', 'models');
@@ -178,9 +178,7 @@ describe('somigliana deform (3D, the bar and its bend pose)', () => {
 
 describe('CLI errors on 3D inputs: non-zero exit and one stderr line naming the problem', () => {
   function expectOneLine(r: { code: number | null; err: string }, msg: RegExp) {
-    expect(r.code).toBe(1);
-    expect(r.err.trim().split('\n')).toHaveLength(1);
-    expect(r.err).toMatch(/^somigliana: /);
+    expectCliError(r, 1, /^somigliana: /);
     expect(r.err).toMatch(msg);
   }
 

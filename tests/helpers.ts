@@ -105,6 +105,13 @@ export function runCli(cwd: string, ...args: string[]): { code: number | null; o
   return { code: r.status, out: r.stdout, err: r.stderr };
 }
 
+/** Asserts that a CLI run failed with exit status `code` and one stderr line matching `msg`. */
+export function expectCliError(r: { code: number | null; err: string }, code: number, msg: RegExp): void {
+  expect(r.code).toBe(code);
+  expect(r.err.trim().split('\n')).toHaveLength(1);
+  expect(r.err).toMatch(msg);
+}
+
 /** Writes `text` to `dir/name` and returns `name`. */
 export function writeIn(dir: string, name: string, text: string): string {
   writeFileSync(join(dir, name), text);
