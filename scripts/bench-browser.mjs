@@ -1,0 +1,197 @@
+#!/usr/bin/env node
+// `npm run bench:browser [-- --json] [-- --quick]`: the precompute in headless Chromium (the
+// system browser that tests/browser/find-browser.mjs finds, with tests/browser/chromium.mjs's
+// flags) beside the same wasm on the same points in Node, in one run: one worker of the
+// library's DeformerPool against Node's CageDeformer.create, the pool with every worker against
+// one, and the (point, face) pairs per second; each figure is printed beside its target.
+// Cases: the horse at ../shared/data/horse when present (skipped cleanly when absent) and the
+// project's largest model (public/models/star). The page is web/demo/bench.html, served by vite
+// on 127.0.0.1; the case files are served to it under /bench-data/ by this script.
+//
+// Sections in other modules. After its own measurements this script imports, when the file
+// exists, each module of SECTIONS (e.g. scripts/bench-browser-gpu.mjs) and calls its export
+//
+//   export async function benchBrowser(ctx) → { key, cases?, summary? }
+//
+// with `ctx`:
+//   root      the repository root (absolute path)
+//   quick     true with --quick (fewer rounds, fewer points)
+//   json      true with --json (then print nothing with `say`: stdout is the JSON)
+//   say(s)    prints a line of the table (a no-op with --json)
+//   browser   the playwright-core Browser (Chromium), already launched
+//   openPage(path = 'bench.html')  a new Page on that path of the vite server, in a context
+//             where /bench-data/<id>/{mesh,cage,pose}.obj serve each case's files; for the bench
+//             page it resolves once `window.__bench` is ready. Close it when done.
+//   baseUrl   the vite server's URL (ends with '/'): every page of web/demo, and web/src modules
+//             at /@fs/<absolute path> (vite's file serving is allowed for the whole repository)
+//   lib       the library built for Node (dist/src/index.js), initialised
+//   cases     [{ id, name, files: { mesh, cage, pose }, urls: { mesh, cage, pose }, points,
+//              cageVertices, cageFaces }]: the cases measured above (points: mesh vertices
+//              strictly inside the cage, the bench page's `__bench.points(id)`)
+//   target(value, op, goal)  'ok' or 'MISSED' for value op goal (op: '<=' or '>=')
+// and stores the result: `cases[id]` (an object per case id) as `<key>` in that case's entry of
+// the JSON's `cases`, `summary` as `<key>` at the top level. A section that throws is reported
+// (its message as `<key>: { error }`) and the run goes on.
+import { spawn } from 'node:child_process';
+import { existsSync, readFileSync } from 'node:fs';
+import { availableParallelism, cpus } from 'node:os';
+import { dirname, join } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { chromium } from 'playwright-core';
+import { CHROMIUM_ARGS } from '../tests/browser/chromium.mjs';
+import { ensureBrowser } from '../tests/browser/find-browser.mjs';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const json = process.argv.includes('--json');
+const quick = process.argv.includes('--quick');
+const say = (s) => !json && process.stdout.write(`${s}\n`);
+const SECTIONS = [{ key: 'gpu', file: join(root, 'scripts', 'bench-browser-gpu.mjs') }];
+const TARGETS = { chromiumOverNode: ['<=', 1.2], poolSpeedup: ['>=', 1.8], pairsPerSecond: ['>=', 8e6] };
+
+const target = (value, op, goal) => ((op === '<=' ? value <= goal : value >= goal) ? 'ok' : 'MISSED');
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+
+const lib = await import(pathToFileURL(join(root, 'dist', 'src', 'index.js')).href);
+await lib.init();
+
+// ---------------------------------------------------------------- cases
+const cases = [];
+const horse = join(root, '..', 'shared', 'data', 'horse');
+if (existsSync(join(horse, 'horse.obj'))) {
+  cases.push({ id: 'horse', name: 'horse (shared/data)', files: { mesh: join(horse, 'horse.obj'), cage: join(horse, 'bounding_meshb.obj'), pose: join(horse, 'deformed_bounding_mesh1b.obj') } });
+} else {
+  say('(../shared/data/horse not found: the horse case is skipped)');
+}
+const models = join(root, 'public', 'models');
+cases.push({ id: 'star', name: 'star (public/models)', files: { mesh: join(models, 'star.obj'), cage: join(models, 'star.cage.obj'), pose: join(models, 'star.pose-bend.obj') } });
+for (const c of cases) c.urls = { mesh: `/bench-data/${c.id}/mesh.obj`, cage: `/bench-data/${c.id}/cage.obj`, pose: `/bench-data/${c.id}/pose.obj` };
+
+// ---------------------------------------------------------------- server and browser
+function startVite() {
+  const args = ['--config', 'tests/browser/vite.config.mjs', '--port', '0', '--strictPort', '--host', '127.0.0.1'];
+  const child = spawn(join(root, 'node_modules', '.bin', 'vite'), args, { cwd: root, env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' }, stdio: ['ignore', 'pipe', 'pipe'] });
+  return new Promise((resolve, reject) => {
+    let out = '';
+    const timer = setTimeout(() => reject(new Error(`vite did not start in 60 s:\n${out}`)), 60_000);
+    const look = (chunk) => {
+      out += chunk;
+      const m = /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
+      if (m) {
+        clearTimeout(timer);
+        resolve({ child, url: m[1] });
+      }
+    };
+    child.stdout.on('data', look);
+    child.stderr.on('data', look);
+    child.on('exit', (code) => reject(new Error(`vite exited (${code}):\n${out}`)));
+  });
+}
+
+const vite = await startVite();
+const stopVite = () => vite.child.kill('SIGTERM');
+process.on('exit', stopVite);
+const browser = await chromium.launch({ executablePath: ensureBrowser(), args: CHROMIUM_ARGS, headless: true });
+const context = await browser.newContext();
+await context.route('**/bench-data/**', (route) => {
+  const m = /\/bench-data\/([a-z0-9-]+)\/(mesh|cage|pose)\.obj$/.exec(new URL(route.request().url()).pathname);
+  const c = m && cases.find((x) => x.id === m[1]);
+  if (!c) return route.fulfill({ status: 404, body: 'no such case file' });
+  return route.fulfill({ status: 200, contentType: 'text/plain', body: readFileSync(c.files[m[2]], 'utf8') });
+});
+
+async function openPage(path = 'bench.html') {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(new URL(path, vite.url).href);
+  if (path === 'bench.html') {
+    await page.waitForFunction(() => window.__bench !== undefined, null, { timeout: 60_000 }).catch((e) => {
+      throw new Error(`the bench page did not load: ${errors.join('; ') || e.message}`);
+    });
+  }
+  return page;
+}
+
+// ---------------------------------------------------------------- precompute: Chromium vs Node
+const results = { machine: { node: process.version, cpus: cpus().length, parallelism: availableParallelism(), browser: browser.version() }, targets: TARGETS, cases: [] };
+const page = await openPage();
+const hw = await page.evaluate(() => navigator.hardwareConcurrency);
+const workers = Math.max(2, Math.min(hw, 8));
+const rounds = quick ? 1 : 3;
+say(`Chromium ${browser.version()} (headless), Node ${process.version}; ${cpus().length} CPUs; pool of ${workers} workers; ${rounds} round(s), Node and Chromium alternating`);
+
+for (const c of cases) {
+  Object.assign(c, await page.evaluate(([id, u]) => window.__bench.load(id, u.mesh, u.cage), [c.id, c.urls]).then((r) => ({ points: r.points, cageVertices: r.vertices, cageFaces: r.faces })));
+  let pts = Float64Array.from(await page.evaluate((id) => window.__bench.points(id), c.id));
+  if (quick && pts.length > 3 * 4000) {
+    // --quick: the first 4000 points, in the page too.
+    pts = pts.slice(0, 3 * 4000);
+    await page.evaluate(([id, n]) => window.__bench.truncate(id, n), [c.id, 4000]);
+    c.points = 4000;
+  }
+  const cageObj = lib.parseObj(readFileSync(c.files.cage, 'utf8'), c.files.cage);
+  const cage = lib.Cage.mesh(cageObj.positions, lib.objTriangles(cageObj));
+  const pairs = c.points * c.cageFaces;
+  say(`\n${c.name}: ${c.points} points, cage ${c.cageVertices} vertices / ${c.cageFaces} faces (${(pairs / 1e6).toFixed(2)} M point-face pairs)`);
+  const perRound = [];
+  for (let r = 0; r < rounds; r++) {
+    const t0 = performance.now();
+    lib.CageDeformer.create(cage, pts).dispose();
+    const node = performance.now() - t0;
+    const main = (await page.evaluate((id) => window.__bench.main(id), c.id)).ms;
+    const one = await page.evaluate((id) => window.__bench.pool(id, 1), c.id);
+    const all = await page.evaluate(([id, w]) => window.__bench.pool(id, w), [c.id, workers]);
+    perRound.push({ node, main, one: one.ms, all: all.ms, oneFirstProgressMs: one.firstProgressMs, allFirstProgressMs: all.firstProgressMs });
+  }
+  cage.dispose();
+  const best = (k) => Math.min(...perRound.map((x) => x[k]));
+  const precompute = {
+    chromiumOverNode: median(perRound.map((x) => x.one / x.node)),
+    poolSpeedup: median(perRound.map((x) => x.one / x.all)),
+    workers,
+    pairsPerSecond: pairs / (best('one') / 1e3),
+    nodePairsPerSecond: pairs / (best('node') / 1e3),
+    ms: { node: best('node'), chromiumMain: best('main'), chromiumOneWorker: best('one'), chromiumPool: best('all') },
+    rounds: perRound,
+  };
+  results.cases.push({ id: c.id, name: c.name, points: c.points, cageVertices: c.cageVertices, cageFaces: c.cageFaces, precompute });
+  say('precompute (best of rounds)        ms');
+  say(`Node, CageDeformer.create   ${precompute.ms.node.toFixed(0).padStart(10)}`);
+  say(`Chromium, page thread       ${precompute.ms.chromiumMain.toFixed(0).padStart(10)}`);
+  say(`Chromium, pool of 1 worker  ${precompute.ms.chromiumOneWorker.toFixed(0).padStart(10)}`);
+  say(`Chromium, pool of ${workers} workers ${precompute.ms.chromiumPool.toFixed(0).padStart(10)}`);
+  say('figure                 value       target     ');
+  for (const [k, [op, goal]] of Object.entries(TARGETS)) {
+    const v = precompute[k];
+    const shown = k === 'pairsPerSecond' ? v.toExponential(2) : v.toFixed(3);
+    say(`${k.padEnd(20)} ${shown.padStart(9)}   ${op === '<=' ? '≤' : '≥'} ${String(k === 'pairsPerSecond' ? goal.toExponential(0) : goal).padEnd(6)} ${target(v, op, goal)}`);
+  }
+  say(`(Node: ${precompute.nodePairsPerSecond.toExponential(2)} pairs/s; ratios are medians of per-round ratios)`);
+}
+await page.close();
+
+// ---------------------------------------------------------------- sections in other modules
+for (const s of SECTIONS) {
+  if (!existsSync(s.file)) continue;
+  try {
+    const mod = await import(pathToFileURL(s.file).href);
+    const ctx = { root, quick, json, say, browser, openPage, baseUrl: vite.url, lib, cases: cases.map((c) => ({ ...c })), target };
+    const out = (await mod.benchBrowser(ctx)) ?? {};
+    const key = out.key ?? s.key;
+    for (const [id, v] of Object.entries(out.cases ?? {})) {
+      const row = results.cases.find((r) => r.id === id);
+      if (row) row[key] = v;
+    }
+    if (out.summary !== undefined) results[key] = out.summary;
+  } catch (e) {
+    say(`\n${s.key} section failed: ${e.message}`);
+    results[s.key] = { error: e.message };
+  }
+}
+
+await browser.close();
+stopVite();
+if (json) process.stdout.write(`${JSON.stringify(results, null, 2)}\n`);
