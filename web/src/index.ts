@@ -17,6 +17,8 @@ export { Cage } from './cage.js';
 export { CageDeformer, DeformFrame, DEFAULT_PARAMS } from './deformer.js';
 export type { Method, Bulging, DeformParams, PrecomputeOptions } from './deformer.js';
 export { pose2D, type Pose2D } from './pose2.js';
+export { CageAnimation, INTERPOLATIONS, fitSimilarity, applySimilarity, frameTimes } from './animate.js';
+export type { Interpolation, CageKey, Similarity, CageAnimationOptions } from './animate.js';
 export {
   SomiglianaDeformer2D,
   SomiglianaDeformer3D,
