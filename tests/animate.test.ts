@@ -6,6 +6,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import {
   Cage,
   CageAnimation,
+  CageError,
   SomiglianaError,
   applySimilarity,
   fitSimilarity,
@@ -205,10 +206,10 @@ describe('CageAnimation', () => {
     expectError(() => new CageAnimation(rest, []), SomiglianaError, 'bad-argument', /no keys/);
     expectError(() => new CageAnimation(rest, [k(0), k(1), k(1)]), SomiglianaError, 'bad-argument', /key 2 has time 1, not after key 1's/);
     expectError(() => new CageAnimation(rest, [k(0), k(Number.NaN)]), SomiglianaError, 'bad-argument', /key 1 has time NaN/);
-    expectError(() => new CageAnimation(rest, [k(0), k(1, rest.slice(3))]), SomiglianaError, 'vertex-count-mismatch', /key 1 has 41 vertices; the rest cage has 42/);
+    expectError(() => new CageAnimation(rest, [k(0), k(1, rest.slice(3))]), CageError, 'vertex-count-mismatch', /key 1 has 41 vertices; the rest cage has 42/);
     const bad = Float64Array.from(rest);
     bad[10] = Infinity;
-    expectError(() => new CageAnimation(rest, [k(0), k(1, bad)]), SomiglianaError, 'non-finite', /key 1 has a non-finite coordinate at vertex 3/);
+    expectError(() => new CageAnimation(rest, [k(0), k(1, bad)]), CageError, 'non-finite', /key 1 has a non-finite coordinate at vertex 3/);
     expectError(() => new CageAnimation(rest, [k(0)], { interpolation: 'cubic' as Interpolation }), SomiglianaError, 'bad-argument', /unknown interpolation 'cubic'/);
     expectError(() => new CageAnimation(rest, [k(0), k(1, new Float64Array(rest.length))], { interpolation: 'similarity' }), SomiglianaError, 'bad-argument', /key 1 has no similarity fit/);
   });

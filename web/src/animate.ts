@@ -20,7 +20,7 @@
  * seconds and increase strictly from key to key; before the first key and after the last the
  * animation holds the end pose.
  */
-import { SomiglianaError } from './errors.js';
+import { CageError, SomiglianaError } from './errors.js';
 
 /** How the cage moves between keys (see the module comment). */
 export type Interpolation = 'linear' | 'smooth' | 'similarity';
@@ -110,7 +110,7 @@ function rotate(q: readonly number[], v: readonly number[]): [number, number, nu
 function checkPositions(p: ArrayLike<number>, dim: number, what: string): void {
   if (p.length === 0 || p.length % dim !== 0) throw new SomiglianaError('bad-argument', `${C}: ${what} has ${p.length} numbers, not a positive multiple of ${dim}`);
   for (let i = 0; i < p.length; i++) {
-    if (!Number.isFinite(p[i])) throw new SomiglianaError('non-finite', `${C}: ${what} has a non-finite coordinate at vertex ${Math.floor(i / dim)}`);
+    if (!Number.isFinite(p[i])) throw new CageError('non-finite', `${C}: ${what} has a non-finite coordinate at vertex ${Math.floor(i / dim)}`);
   }
 }
 
@@ -123,7 +123,7 @@ function checkPositions(p: ArrayLike<number>, dim: number, what: string): void {
  * TypeScript it needs no `init()` and no wasm memory (it serves the editor's timeline every frame).
  */
 export function fitSimilarity(rest: ArrayLike<number>, target: ArrayLike<number>, dim: 2 | 3): Similarity {
-  if (rest.length !== target.length) throw new SomiglianaError('vertex-count-mismatch', `fitSimilarity: the target has ${target.length / dim} vertices, the rest ${rest.length / dim}`);
+  if (rest.length !== target.length) throw new CageError('vertex-count-mismatch', `fitSimilarity: the target has ${target.length / dim} vertices, the rest ${rest.length / dim}`);
   const n = rest.length / dim;
   const c0 = centroid(rest, dim);
   const c1 = centroid(target, dim);
@@ -238,7 +238,7 @@ export interface CageAnimationOptions {
 /**
  * The cage's positions over time from keys (see the module comment). Plain TypeScript: no wasm,
  * nothing to free. Throws a `SomiglianaError` naming the key (0-based) for times that are not
- * finite or not strictly increasing, positions of the wrong length or non-finite.
+ * finite or not strictly increasing, and a `CageError` for positions of the wrong length or non-finite.
  */
 export class CageAnimation {
   readonly dim: 2 | 3;
@@ -269,7 +269,7 @@ export class CageAnimation {
         throw new SomiglianaError('bad-argument', `${C}: key ${i} has time ${k.time}, not after key ${i - 1}'s (${keys[i - 1].time}); times must increase`);
       }
       if (k.positions.length !== rest.length) {
-        throw new SomiglianaError('vertex-count-mismatch', `${C}: key ${i} has ${k.positions.length / this.dim} vertices; the rest cage has ${rest.length / this.dim}`);
+        throw new CageError('vertex-count-mismatch', `${C}: key ${i} has ${k.positions.length / this.dim} vertices; the rest cage has ${rest.length / this.dim}`);
       }
       checkPositions(k.positions, this.dim, `key ${i}`);
       this.times[i] = k.time;

@@ -19,6 +19,7 @@ export type { Method, Bulging, DeformParams, PrecomputeOptions } from './deforme
 export { pose2D, type Pose2D } from './pose2.js';
 export { CageAnimation, INTERPOLATIONS, fitSimilarity, applySimilarity, frameTimes } from './animate.js';
 export type { Interpolation, CageKey, Similarity, CageAnimationOptions } from './animate.js';
+export { writeGlb, type GlbAnimation } from './gltf.js';
 export {
   SomiglianaDeformer2D,
   SomiglianaDeformer3D,
