@@ -143,6 +143,8 @@ impl Buckets {
 /// Minimum quality `4√3 A / (l₁² + l₂² + l₃²)` (1 for an equilateral triangle) of a face
 /// made by a collapse.
 const MIN_QUALITY: f64 = 0.02;
+/// Weight of the edge-length term of the collapse cost.
+const EDGE_WEIGHT: f64 = 1e-3;
 /// A changed face's unit normal must keep at least this component along its old one.
 const MIN_NORMAL_COS: f64 = 0.2;
 
@@ -379,7 +381,9 @@ impl Simplifier {
         let q = self.quad[u as usize].add(&self.quad[v as usize]);
         let (pu, pv) = (self.pos[u as usize], self.pos[v as usize]);
         let m = 0.5 * (pu + pv);
-        let cost = q.minimize(m).map(|p| q.eval(p)).unwrap_or_else(|| q.eval(m));
+        // Plus a small length term (same units, length⁴) so that where the quadric error
+        // is zero (flat regions) short edges go first and the triangles stay well shaped.
+        let cost = q.minimize(m).map(|p| q.eval(p)).unwrap_or_else(|| q.eval(m)) + EDGE_WEIGHT * (pu - pv).length_squared().powi(2);
         self.heap.push(Cand { cost, u, v, su: self.stamp[u as usize], sv: self.stamp[v as usize] });
     }
 
