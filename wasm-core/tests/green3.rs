@@ -9,12 +9,12 @@
 use glam::DVec3;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::coords::green3::{green3_point, green3_stretch, green3_triangle};
-use somigliana_core::kernels::gauss::gauss_legendre01;
 use std::f64::consts::PI;
 
 // ---------------------------------------------------------------- helpers
 
 mod common;
+use common::quad;
 use common::shapes3::*;
 
 /// Errors of the coordinates at `x`: (|Σφ − 1|, |Σφ v + Σψ n − x| / diameter).
@@ -114,53 +114,19 @@ fn similarity_deformation() {
 // ---------------------------------------------------------------- quadrature oracle
 
 /// Brute-force `(1/4π)[∫Γ_0 (n·r)/r³, ∫Γ_1 (n·r)/r³, ∫Γ_2 (n·r)/r³, ∫1/r]` over triangle abc
-/// by recursive 4-way subdivision: a piece is split while x is closer to it than `ETA`
-/// times its diameter, and every leaf gets a `ORDER × ORDER` Gauss–Legendre rule in
-/// collapsed (Duffy) coordinates.
+/// (`common::quad::triangle`).
 fn oracle(a: DVec3, b: DVec3, c: DVec3, x: DVec3) -> [f64; 4] {
-    const ETA: f64 = 5.0;
-    const ORDER: usize = 10;
-    let rule = gauss_legendre01(ORDER);
     let nn = (b - a).cross(c - a);
     let a2 = nn.length();
     let n = nn / a2;
     let v = [a, b, c];
     let bary = |y: DVec3, j: usize| (v[(j + 2) % 3] - v[(j + 1) % 3]).cross(y - v[(j + 1) % 3]).dot(n) / a2;
-    fn rec(p: [DVec3; 3], x: DVec3, depth: u32, eta: f64, leaf: &dyn Fn([DVec3; 3]) -> [f64; 4], acc: &mut [f64; 4]) {
-        let cen = (p[0] + p[1] + p[2]) / 3.0;
-        let rad = p.iter().map(|q| (*q - cen).length()).fold(0.0, f64::max);
-        if depth > 0 && (x - cen).length() - rad < eta * 2.0 * rad {
-            let m = [0.5 * (p[0] + p[1]), 0.5 * (p[1] + p[2]), 0.5 * (p[2] + p[0])];
-            for q in [[p[0], m[0], m[2]], [m[0], p[1], m[1]], [m[2], m[1], p[2]], [m[0], m[1], m[2]]] {
-                rec(q, x, depth - 1, eta, leaf, acc);
-            }
-        } else {
-            let s = leaf(p);
-            for j in 0..4 {
-                acc[j] += s[j];
-            }
-        }
-    }
-    let leaf = |p: [DVec3; 3]| {
-        let jac = (p[1] - p[0]).cross(p[2] - p[0]).length();
-        let mut s = [0.0; 4];
-        for (u, wu) in rule.0.iter().zip(&rule.1) {
-            for (t, wt) in rule.0.iter().zip(&rule.1) {
-                let y = p[0] + ((p[1] - p[0]) * (1.0 - t) + (p[2] - p[0]) * *t) * *u;
-                let r = y - x;
-                let l = r.length();
-                let w = wu * wt * u * jac;
-                let dl = n.dot(r) / (l * l * l) * w;
-                s[0] += bary(y, 0) * dl;
-                s[1] += bary(y, 1) * dl;
-                s[2] += bary(y, 2) * dl;
-                s[3] += w / l;
-            }
-        }
-        s
-    };
-    let mut acc = [0.0; 4];
-    rec([a, b, c], x, 40, ETA, &leaf, &mut acc);
+    let acc = quad::triangle::<4>([a, b, c], x, &|y, w| {
+        let r = y - x;
+        let l = r.length();
+        let dl = n.dot(r) / (l * l * l) * w;
+        [bary(y, 0) * dl, bary(y, 1) * dl, bary(y, 2) * dl, w / l]
+    });
     acc.map(|s| s / (4.0 * PI))
 }
 

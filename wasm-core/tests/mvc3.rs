@@ -9,11 +9,11 @@
 use glam::DVec3;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::coords::mvc3::mvc3_point;
-use somigliana_core::kernels::gauss::gauss_legendre01;
 
 // ---------------------------------------------------------------- helpers
 
 mod common;
+use common::quad;
 use common::shapes3::*;
 
 
@@ -80,24 +80,7 @@ fn l_block_face_planes() {
 /// brute-force quadrature of that integral on a cube, inside and outside.
 #[test]
 fn matches_quadrature_on_a_cube() {
-    const ETA: f64 = 5.0;
-    let rule = gauss_legendre01(10);
     let cage = cube(DVec3::new(-0.5, -0.4, -0.3), DVec3::new(0.6, 0.5, 0.4));
-    fn rec(p: [DVec3; 3], x: DVec3, depth: u32, leaf: &dyn Fn([DVec3; 3]) -> [f64; 3], acc: &mut [f64; 3]) {
-        let cen = (p[0] + p[1] + p[2]) / 3.0;
-        let rad = p.iter().map(|q| (*q - cen).length()).fold(0.0, f64::max);
-        if depth > 0 && (x - cen).length() - rad < ETA * 2.0 * rad {
-            let m = [0.5 * (p[0] + p[1]), 0.5 * (p[1] + p[2]), 0.5 * (p[2] + p[0])];
-            for q in [[p[0], m[0], m[2]], [m[0], p[1], m[1]], [m[2], m[1], p[2]], [m[0], m[1], m[2]]] {
-                rec(q, x, depth - 1, leaf, acc);
-            }
-        } else {
-            let s = leaf(p);
-            for j in 0..3 {
-                acc[j] += s[j];
-            }
-        }
-    }
     for x in [DVec3::new(0.1, 0.05, 0.0), DVec3::new(0.55, -0.3, 0.35), DVec3::new(-0.45, 0.45, 0.1), DVec3::new(1.5, 0.7, -0.9), DVec3::new(0.1, 0.1, 0.401)] {
         let mut w = vec![0.0; cage.len()];
         for f in &cage.faces {
@@ -106,24 +89,12 @@ fn matches_quadrature_on_a_cube() {
             let a2 = nn.length();
             let n = nn / a2;
             let bary = |y: DVec3, j: usize| (v[(j + 2) % 3] - v[(j + 1) % 3]).cross(y - v[(j + 1) % 3]).dot(n) / a2;
-            let leaf = |p: [DVec3; 3]| {
-                let jac = (p[1] - p[0]).cross(p[2] - p[0]).length();
-                let mut s = [0.0; 3];
-                for (u, wu) in rule.0.iter().zip(&rule.1) {
-                    for (t, wt) in rule.0.iter().zip(&rule.1) {
-                        let y = p[0] + ((p[1] - p[0]) * (1.0 - t) + (p[2] - p[0]) * *t) * *u;
-                        let r = y - x;
-                        let l2 = r.length_squared();
-                        let k = n.dot(r) / (l2 * l2) * wu * wt * u * jac;
-                        for (j, sj) in s.iter_mut().enumerate() {
-                            *sj += bary(y, j) * k;
-                        }
-                    }
-                }
-                s
-            };
-            let mut acc = [0.0; 3];
-            rec(v, x, 40, &leaf, &mut acc);
+            let acc = quad::triangle::<3>(v, x, &|y, w| {
+                let r = y - x;
+                let l2 = r.length_squared();
+                let k = n.dot(r) / (l2 * l2) * w;
+                [bary(y, 0) * k, bary(y, 1) * k, bary(y, 2) * k]
+            });
             for j in 0..3 {
                 w[f[j]] += acc[j];
             }

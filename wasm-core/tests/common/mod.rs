@@ -2,6 +2,7 @@
 //! (3D cages in [`shapes3`]).
 #![allow(dead_code)]
 
+pub mod quad;
 pub mod shapes3;
 
 use glam::DVec2;
