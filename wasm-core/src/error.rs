@@ -168,6 +168,12 @@ pub enum Error {
     Cancelled,
     /// A buffer passed in has the wrong length, or an unknown option was given.
     BadArgument { message: String },
+    /// Bytes that are not stored coordinates, or truncated or corrupted ones ([`crate::serial`]).
+    BadBytes { message: String },
+    /// Stored coordinates of another byte format or library version ([`crate::serial`]).
+    VersionMismatch { message: String },
+    /// Stored coordinates of another cage ([`crate::serial`]).
+    CageMismatch { message: String },
 }
 
 impl Error {
@@ -181,6 +187,9 @@ impl Error {
             Error::MemoryLimit { .. } => "memory-limit",
             Error::Cancelled => "cancelled",
             Error::BadArgument { .. } => "bad-argument",
+            Error::BadBytes { .. } => "bad-bytes",
+            Error::VersionMismatch { .. } => "version-mismatch",
+            Error::CageMismatch { .. } => "cage-mismatch",
         }
     }
 }
@@ -216,7 +225,7 @@ impl fmt::Display for Error {
                 format_mb(*limit)
             ),
             Error::Cancelled => write!(f, "computation cancelled"),
-            Error::BadArgument { message } => f.write_str(message),
+            Error::BadArgument { message } | Error::BadBytes { message } | Error::VersionMismatch { message } | Error::CageMismatch { message } => f.write_str(message),
         }
     }
 }

@@ -36,6 +36,7 @@ pub mod kernels;
 pub mod layout;
 pub mod method;
 pub mod precompute;
+pub mod serial;
 pub mod store;
 #[cfg(feature = "wasm")]
 pub mod wasm;

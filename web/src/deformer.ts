@@ -1,4 +1,4 @@
-import { RawCoordinates, RawFrame, RawPrecompute } from '../pkg/somigliana_core.js';
+import { RawCoordinates, RawFrame, RawPrecompute, coordinatesFromBytes } from '../pkg/somigliana_core.js';
 import { Cage } from './cage.js';
 import { BULGING_CODE, METHOD_CODE, type Bulging, type Method } from './codes.generated.js';
 import { SomiglianaError, guard } from './errors.js';
@@ -168,6 +168,40 @@ export class CageDeformer {
     } finally {
       job.free();
     }
+  }
+
+  /**
+   * Coordinates read back from `toBytes()` for `cage`, without recomputing: the deformer
+   * deforms exactly as the one that wrote them. Refused with a `SomiglianaError` of code
+   * `bad-bytes` (not such bytes, truncated, corrupted: a checksum covers them),
+   * `version-mismatch` (written by another version of the library) or `cage-mismatch`
+   * (written for another cage: a hash of its positions and faces is stored).
+   */
+  static fromBytes(cage: Cage, bytes: Uint8Array | ArrayBuffer): CageDeformer {
+    const C = 'CageDeformer.fromBytes';
+    const raw = cage.live(C);
+    const view = bytes instanceof Uint8Array ? bytes : bytes instanceof ArrayBuffer ? new Uint8Array(bytes) : null;
+    if (!view) throw new SomiglianaError('bad-argument', `${C}: bytes must be a Uint8Array or an ArrayBuffer`);
+    const coords = guard(C, () => coordinatesFromBytes(raw, view));
+    const code = coords.method;
+    const method = (Object.keys(METHOD_CODE) as Method[]).find((m) => METHOD_CODE[m] === code);
+    if (method === undefined) {
+      coords.free();
+      throw new SomiglianaError('bad-bytes', `${C}: unknown method code ${code}`);
+    }
+    return new CageDeformer(coords, method, cage);
+  }
+
+  /**
+   * The coordinates as bytes, to store (a file, IndexedDB) and read back with
+   * `CageDeformer.fromBytes(cage, bytes)`: a header (format and library version, method,
+   * dimension, cage size, precision, point range, a hash of the cage), the rows as stored,
+   * and a checksum. Their size is `bytes` plus 88.
+   */
+  toBytes(): Uint8Array {
+    const C = 'CageDeformer.toBytes';
+    const raw = this.live(C);
+    return guard(C, () => raw.toBytes());
   }
 
   private live(component: string): RawCoordinates {

@@ -27,6 +27,7 @@ use wasm_bindgen::prelude::*;
 
 mod cagegen;
 mod pose2;
+mod serial;
 
 fn js_err(e: Error) -> JsError {
     JsError::new(&format!("[{}] {}", e.code(), e))
