@@ -26,6 +26,7 @@ use std::borrow::Cow;
 use wasm_bindgen::prelude::*;
 
 mod cagegen;
+mod gpu;
 mod pose2;
 mod serial;
 
