@@ -8,6 +8,7 @@ import { UsageError } from './cli-common.js';
 import { parseDeform, runDeform } from './cli-deform.js';
 import { parseJoin, runJoin } from './cli-shard.js';
 import { parseCage, runCage } from './cli-cage.js';
+import { parseAnimate, runAnimate } from './cli-animate.js';
 
 const USAGE = `usage: somigliana deform --mesh M.obj --cage C.obj --deformed-cage D.obj [D2.obj …] --out OUT
          [--method somigliana|green|mvc] [--nu 0.3] [--blend 0]
@@ -16,6 +17,8 @@ const USAGE = `usage: somigliana deform --mesh M.obj --cage C.obj --deformed-cag
          [--quiet | --progress] [--json]
        somigliana join --mesh M.obj --out OUT.obj SHARD.obj [SHARD.obj …]
        somigliana cage --mesh M.obj --out C.obj [--faces 200] [--offset 0] [--progress] [--json]
+       somigliana animate --mesh M.obj --cage C.obj --keys keys.json --out anim.glb|FOLDER/
+         [--fps 30] [--interpolation linear|smooth|similarity] [the flags of deform but --range]
 
 deform moves the mesh's vertices by the move of the cage from C.obj to each deformed cage and
 writes OUT (same vertex order; every other line unchanged). A 2D cage is an OBJ with z = 0 given
@@ -39,7 +42,15 @@ method somigliana, nu 0.3, blend 0, bulging swept-volume, sigma 0, precision f64
 cage writes an automatic cage for any triangle mesh (holes, several parts and soups included):
   closed, outward, free of self-intersections, every mesh vertex strictly inside, with --faces
   (20 … 5000) ± 20 % triangles; --offset (0 … 0.25, a fraction of the mesh's bounding-box
-  diagonal) moves it out; use it as --cage for deform.`;
+  diagonal) moves it out; use it as --cage for deform.
+animate interpolates the cages of keys.json, {"keys": [{"time": 0, "cage": "rest.obj"}, …]} (times
+  in seconds, increasing; cage files relative to the JSON, each with the rest cage's vertices in
+  its order), at t = k / fps from the first key's time to the last's inclusive, deforms the mesh
+  by every frame's cage with one precompute, and writes FOLDER/frame_0000.obj, frame_0001.obj, …
+  or one GLB (one morph target per frame, its weights animated by a LINEAR sampler).
+  linear and smooth (a Catmull-Rom cubic) interpolate the vertex positions through the keys;
+  similarity takes out each key's best-fit similarity and interpolates its log scale and
+  centroid linearly, its rotation by slerp and the rest (in the rest frame) linearly.`;
 
 function fail(message, code = 1) {
   process.stderr.write(`somigliana: ${message.split('\n')[0]}\n`);
@@ -62,6 +73,7 @@ const COMMANDS = {
   deform: { parse: parseDeform, run: (o) => runDeform(o, lib, libUrl, codes) },
   join: { parse: parseJoin, run: (o) => runJoin(o, lib) },
   cage: { parse: parseCage, run: (o) => runCage(o, lib) },
+  animate: { parse: parseAnimate, run: (o) => runAnimate(o, lib, libUrl, codes) },
 };
 
 async function main() {
