@@ -151,6 +151,8 @@ impl std::error::Error for CageGenError {}
 
 /// Attempts made; each one starts the surface one coarse cell farther out.
 const MAX_ATTEMPTS: usize = 4;
+/// The largest dilation, in occupancy cells.
+const MAX_DILATION: usize = 12;
 /// The occupancy grid is this many times finer than the grid the surface is extracted on,
 /// so the simplified surface has room between its start and the occupied cells.
 const FACTOR: usize = 2;
@@ -231,7 +233,9 @@ impl CageJob {
             return Err(CageGenError::DegenerateMesh);
         }
         let resolution = resolution_for(options.faces);
-        let h = longest / (resolution * FACTOR) as f64;
+        // A large offset needs no fine cells (it rounds the cage anyway): the occupancy cells
+        // grow so that the dilation stays within MAX_DILATION cells, which bounds the grid.
+        let h = (longest / (resolution * FACTOR) as f64).max(options.offset * diag / MAX_DILATION as f64);
         let dilation = (options.offset * diag / h).round() as usize;
         // A large offset rounds the cage anyway: extract on cells of about a third of it, so
         // the surface to simplify does not grow with the offset.
