@@ -1,0 +1,307 @@
+// In the page (imported by tests/browser/gpu.spec.mjs and scripts/bench-browser-gpu.mjs through
+// vite's /@fs/ route): the GPU deformer against the CPU f64 one on the project's models, with
+// seeded random poses, and a count of the device's live buffers.
+import { rng } from '../../scripts/rng.mjs';
+import { Cage, CageDeformer, init, objTriangles, parseObj } from '../../web/src/index.ts';
+import { GPUDeformer, createDeformer, requestGPUDevice } from '../../web/src/gpu.ts';
+
+let shared = null;
+
+/** The library, a shared device whose createBuffer/destroy are counted. */
+export async function setup() {
+  await init();
+  if (shared || !navigator.gpu) return shared ? describe(shared) : null;
+  const { device, adapterName } = await requestGPUDevice();
+  const counter = { live: 0, created: 0 };
+  const create = device.createBuffer.bind(device);
+  device.createBuffer = (desc) => {
+    const b = create(desc);
+    counter.live++;
+    counter.created++;
+    const destroy = b.destroy.bind(b);
+    let gone = false;
+    b.destroy = () => {
+      if (!gone) counter.live--;
+      gone = true;
+      destroy();
+    };
+    return b;
+  };
+  device.addEventListener('uncapturederror', (e) => (counter.error = e.error.message));
+  shared = { device, adapterName, counter };
+  return describe(shared);
+}
+
+function describe(s) {
+  return { adapterName: s.adapterName, live: s.counter.live, created: s.counter.created, error: s.counter.error ?? null };
+}
+
+export function liveBuffers() {
+  return describe(shared);
+}
+
+const models = new Map();
+
+/** A project model: its cage and every `stride`-th mesh vertex (3D), or a 2D wavy polygon with
+ * a grid of points inside. */
+export async function model(name, stride = 1) {
+  const key = `${name}/${stride}`;
+  if (models.has(key)) return models.get(key);
+  let m;
+  if (name === 'wave2d') {
+    const cagePos = [];
+    const nv = 14;
+    for (let i = 0; i < nv; i++) {
+      const a = (2 * Math.PI * i) / nv;
+      const r = 1 + 0.2 * Math.cos(3 * a);
+      cagePos.push(r * Math.cos(a) + 0.3, r * Math.sin(a) - 0.1);
+    }
+    const cage = Cage.polygon(cagePos);
+    const grid = [];
+    for (let x = -0.75; x <= 0.75; x += 0.05) for (let y = -0.75; y <= 0.75; y += 0.05) grid.push(x + 0.3, y - 0.1);
+    const inside = cage.inside(grid);
+    const points = grid.filter((_, k) => inside[k >> 1] === 1);
+    m = { name, cage, cagePos: Float64Array.from(cagePos), points: Float64Array.from(points), triangles: null };
+  } else {
+    const text = async (f) => {
+      const r = await fetch(`/models/${f}`);
+      if (!r.ok) throw new Error(`/models/${f}: HTTP ${r.status}`);
+      return r.text();
+    };
+    const cageObj = parseObj(await text(`${name}.cage.obj`), `${name}.cage.obj`);
+    const meshObj = parseObj(await text(`${name}.obj`), `${name}.obj`);
+    const cage = Cage.mesh(cageObj.positions, objTriangles(cageObj));
+    const all = meshObj.positions;
+    const pts = [];
+    for (let i = 0; i < all.length / 3; i += stride) pts.push(all[3 * i], all[3 * i + 1], all[3 * i + 2]);
+    m = { name, cage, cagePos: cageObj.positions, points: Float64Array.from(pts), triangles: stride === 1 ? objTriangles(meshObj) : null };
+  }
+  m.diameter = diameter(m.cagePos, m.cage.dim);
+  models.set(key, m);
+  return m;
+}
+
+function diameter(p, d) {
+  let s = 0;
+  for (let k = 0; k < d; k++) {
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (let i = k; i < p.length; i += d) {
+      lo = Math.min(lo, p[i]);
+      hi = Math.max(hi, p[i]);
+    }
+    s += (hi - lo) ** 2;
+  }
+  return Math.sqrt(s);
+}
+
+/** A random pose: each vertex moved by up to `amount` × diameter, then a random rotation
+ * (about z in 2D) and translation of the whole cage. */
+export function randomPose(m, random, amount = 0.06) {
+  const d = m.cage.dim;
+  const p = Float64Array.from(m.cagePos);
+  for (let i = 0; i < p.length; i++) p[i] += (2 * random() - 1) * amount * m.diameter;
+  const a = (2 * random() - 1) * Math.PI;
+  const t = [0, 1, 2].map(() => (2 * random() - 1) * m.diameter);
+  if (d === 2) {
+    const [c, s] = [Math.cos(a), Math.sin(a)];
+    for (let i = 0; i < p.length; i += 2) [p[i], p[i + 1]] = [c * p[i] - s * p[i + 1] + t[0], s * p[i] + c * p[i + 1] + t[1]];
+    return p;
+  }
+  // Rotation by angle a about a random unit axis (Rodrigues).
+  let ax = [random() - 0.5, random() - 0.5, random() - 0.5];
+  const l = Math.hypot(...ax);
+  ax = ax.map((x) => x / l);
+  const [c, s] = [Math.cos(a), Math.sin(a)];
+  for (let i = 0; i < p.length; i += 3) {
+    const v = [p[i], p[i + 1], p[i + 2]];
+    const dot = ax[0] * v[0] + ax[1] * v[1] + ax[2] * v[2];
+    const cr = [ax[1] * v[2] - ax[2] * v[1], ax[2] * v[0] - ax[0] * v[2], ax[0] * v[1] - ax[1] * v[0]];
+    for (let k = 0; k < 3; k++) p[i + k] = v[k] * c + cr[k] * s + ax[k] * dot * (1 - c) + t[k];
+  }
+  return p;
+}
+
+function maxDiff(a, b) {
+  let m = 0;
+  for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]));
+  return m;
+}
+
+/**
+ * For each method, every param set in `modes` and `frames` random poses: the largest
+ * |GPU − CPU f64| over the points, relative to the cage diameter (and the largest movement of a
+ * point, to show the poses move them). `options`: GPUDeformer options (maxBufferBytes).
+ */
+export async function compare(name, stride, method, modes, frames, seed, options = {}) {
+  const m = await model(name, stride);
+  const cpu = CageDeformer.create(m.cage, m.points, { method, precision: 'f64' });
+  const g = await GPUDeformer.create(cpu, { device: shared.device, adapterName: shared.adapterName, cage: m.cage, ...options });
+  const random = rng(seed);
+  const out = [];
+  try {
+    for (const params of modes) {
+      for (let f = 0; f < frames; f++) {
+        const pose = randomPose(m, random);
+        const want = cpu.deformF64(pose, params);
+        const got = await g.deform(pose, params);
+        let moved = 0;
+        for (let i = 0; i < want.length; i++) moved = Math.max(moved, Math.abs(want[i] - m.points[i]));
+        out.push({ params, frame: f, deviation: maxDiff(got, want) / m.diameter, moved: moved / m.diameter, finite: got.every(Number.isFinite) });
+      }
+    }
+    return { points: m.points.length / m.cage.dim, rowBuffers: g.rowBuffers, rowLength: g.rowLength, cases: out };
+  } finally {
+    g.dispose();
+    cpu.dispose();
+  }
+}
+
+/** A pose, then a parameter change with the same pose, then a new pose: each against the CPU. */
+export async function paramChange(name, stride, seed) {
+  const m = await model(name, stride);
+  const cpu = CageDeformer.create(m.cage, m.points, { precision: 'f64' });
+  const g = await GPUDeformer.create(cpu, { device: shared.device, adapterName: shared.adapterName });
+  const random = rng(seed);
+  const steps = [];
+  try {
+    const a = randomPose(m, random);
+    const b = randomPose(m, random);
+    const seq = [
+      [a, { blend: 0 }],
+      [a, { blend: 0.7, bulging: 'solid-angle', sigma: 0.8, nu: 0.2 }],
+      [b, { blend: 0.7, bulging: 'solid-angle', sigma: 0.8, nu: 0.2 }],
+      [b, { blend: 0 }],
+    ];
+    let prev = null;
+    for (const [pose, params] of seq) {
+      const got = await g.deform(pose, params);
+      const want = cpu.deformF64(pose, params);
+      steps.push({ deviation: maxDiff(got, want) / m.diameter, changed: prev ? maxDiff(got, prev) / m.diameter : null });
+      prev = got;
+    }
+    return steps;
+  } finally {
+    g.dispose();
+    cpu.dispose();
+  }
+}
+
+/** The rows split over several storage buffers against one buffer (bitwise), and the refusal
+ * of a buffer limit below one block. */
+export async function split(name, stride, seed) {
+  const m = await model(name, stride);
+  const cpu = CageDeformer.create(m.cage, m.points, { precision: 'f32' });
+  const pose = randomPose(m, rng(seed));
+  const params = { blend: 0.5, sigma: 0.5 };
+  const one = await GPUDeformer.create(cpu, { device: shared.device });
+  const block = 64 * cpu.rowLength * 4;
+  const many = await GPUDeformer.create(cpu, { device: shared.device, maxBufferBytes: 2 * block + 100 });
+  let refusal = null;
+  try {
+    await GPUDeformer.create(cpu, { device: shared.device, maxBufferBytes: block - 4 });
+  } catch (e) {
+    refusal = { name: e.name, code: e.code, message: e.message };
+  }
+  try {
+    const a = await one.deform(pose, params);
+    const b = await many.deform(pose, params);
+    const want = cpu.deformF64(pose, params);
+    return { buffers: [one.rowBuffers, many.rowBuffers], diff: maxDiff(a, b), deviation: maxDiff(a, want) / m.diameter, refusal, block };
+  } finally {
+    one.dispose();
+    many.dispose();
+    cpu.dispose();
+  }
+}
+
+/** Normals of the deformed mesh from the GPU against area-weighted normals computed here from
+ * the GPU's positions: the largest angle between them (radians). */
+export async function normals(name, seed) {
+  const m = await model(name, 1);
+  const cpu = CageDeformer.create(m.cage, m.points, { precision: 'f32' });
+  const g = await GPUDeformer.create(cpu, { device: shared.device, indices: m.triangles });
+  try {
+    const pose = randomPose(m, rng(seed));
+    const pos = await g.deform(pose, { blend: 0.5 });
+    const nrm = await g.readNormals();
+    const n = m.points.length / 3;
+    const acc = new Float64Array(3 * n);
+    const t = m.triangles;
+    for (let f = 0; f < t.length; f += 3) {
+      const [a, b, c] = [t[f], t[f + 1], t[f + 2]];
+      const u = [0, 1, 2].map((k) => pos[3 * b + k] - pos[3 * a + k]);
+      const v = [0, 1, 2].map((k) => pos[3 * c + k] - pos[3 * a + k]);
+      const cr = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+      for (const i of [a, b, c]) for (let k = 0; k < 3; k++) acc[3 * i + k] += cr[k];
+    }
+    let worst = 0;
+    let unit = 0;
+    for (let i = 0; i < n; i++) {
+      const w = [acc[3 * i], acc[3 * i + 1], acc[3 * i + 2]];
+      const l = Math.hypot(...w);
+      const gN = [nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]];
+      const dot = (w[0] * gN[0] + w[1] * gN[1] + w[2] * gN[2]) / l;
+      worst = Math.max(worst, Math.acos(Math.min(1, dot)));
+      unit = Math.max(unit, Math.abs(Math.hypot(...gN) - 1));
+    }
+    return { vertices: n, worst, unit };
+  } finally {
+    g.dispose();
+    cpu.dispose();
+  }
+}
+
+/** `cycles` create/dispose cycles on the shared device: its live buffers before and after. */
+export async function cycles(name, stride, count) {
+  const m = await model(name, stride);
+  const cpu = CageDeformer.create(m.cage, m.points, { precision: 'f32' });
+  const pose = randomPose(m, rng(7));
+  const before = shared.counter.live;
+  const own = [];
+  try {
+    for (let i = 0; i < count; i++) {
+      const g = await GPUDeformer.create(cpu, { device: shared.device });
+      await g.deform(pose, { blend: i % 2 ? 0.5 : 0 });
+      if (i % 10 === 0) await g.timeFrame(pose, {});
+      own.push(g.liveBuffers);
+      g.dispose();
+      own.push(g.liveBuffers);
+    }
+    return { before, after: shared.counter.live, created: shared.counter.created, own };
+  } finally {
+    cpu.dispose();
+  }
+}
+
+/** A disposed deformer refuses to deform, with the `disposed` code. */
+export async function useAfterDispose(name, stride) {
+  const m = await model(name, stride);
+  const cpu = CageDeformer.create(m.cage, m.points);
+  const g = await GPUDeformer.create(cpu, { device: shared.device });
+  g.dispose();
+  cpu.dispose();
+  try {
+    await g.deform(m.cagePos, {});
+    return null;
+  } catch (e) {
+    return { code: e.code, message: e.message };
+  }
+}
+
+/** `createDeformer` on this page: its backend and reason, and its points against the CPU f32 deformer's. */
+export async function auto(name, stride, seed) {
+  const m = await model(name, stride);
+  const d = await createDeformer(m.cage, m.points, { workers: 2 });
+  try {
+    const pose = randomPose(m, rng(seed));
+    const params = { blend: 0.5, sigma: 0.3 };
+    const got = await d.deform(pose, params);
+    const cpu = CageDeformer.create(m.cage, m.points, { precision: 'f64' });
+    const want = cpu.deformF64(pose, params);
+    cpu.dispose();
+    return { backend: d.backend, reason: d.reason, count: d.count, deviation: maxDiff(got, want) / m.diameter };
+  } finally {
+    d.dispose();
+  }
+}

@@ -1,0 +1,161 @@
+// The GPU deformer (somigliana/gpu) in headless Chromium on WebGPU's software adapter
+// (SwiftShader; --enable-unsafe-webgpu for this file only, on a page served from 127.0.0.1,
+// which is a secure context): every method and mode against the CPU f64 deformer on the
+// project's models after several frames of seeded random poses, a pose change after a
+// parameter change, rows split across storage buffers, the deformed mesh's normals, the CPU
+// fallback without navigator.gpu, and no buffer left behind by 50 create/dispose cycles. The
+// work runs in the page (tests/browser/gpu.page.mjs, imported through vite's /@fs/ route).
+import { test } from '@playwright/test';
+import { CHROMIUM_ARGS } from './chromium.mjs';
+import { assert, baseUrl, root, watchErrors } from './kit.mjs';
+
+test.use({ launchOptions: { executablePath: process.env.CHROMIUM, args: [...CHROMIUM_ARGS, '--enable-unsafe-webgpu'] } });
+test.describe.configure({ mode: 'serial' });
+
+/** Largest |GPU − CPU f64| allowed, relative to the cage diameter. */
+const TOLERANCE = 1e-5;
+const MODULE = `/@fs${root}/tests/browser/gpu.page.mjs`;
+
+/** @type {import('@playwright/test').Page} */
+let page;
+const errors = [];
+/** Console errors other than the favicon that the served Markdown page lacks. */
+const pageErrors = () => errors.filter((e) => !e.includes('/favicon.ico'));
+/** Calls `fn(lib, arg)` in the page, `lib` being gpu.page.mjs (set up). */
+const inPage = (fn, arg) =>
+  page.evaluate(
+    async ([src, url, a]) => {
+      const lib = await import(url);
+      await lib.setup();
+      return (0, eval)(`(${src})`)(lib, a);
+    },
+    [fn.toString(), MODULE, arg],
+  );
+
+test.beforeAll(async ({ browser }) => {
+  page = await browser.newPage();
+  watchErrors(page, errors);
+  await page.goto(new URL('models/MODELS.md', baseUrl()).href);
+});
+test.afterAll(async () => {
+  await page?.close();
+});
+
+test('gpu: the software adapter is found and the shared device counts its buffers', async () => {
+  const s = await inPage((lib) => lib.setup());
+  assert(s !== null, 'navigator.gpu is missing: is --enable-unsafe-webgpu passed and the page served from 127.0.0.1?');
+  assert(typeof s.adapterName === 'string' && s.adapterName.length > 0, `adapter name '${s.adapterName}'`);
+  assert(s.live === 0, `${s.live} buffers live before any deformer`);
+});
+
+const SOMIGLIANA_MODES = [
+  { blend: 0 },
+  { blend: 0, bulging: 'swept-volume', sigma: 0.7, nu: 0.45 },
+  { blend: 0.5, bulging: 'none', sigma: 0 },
+  { blend: 0.5, bulging: 'solid-angle', sigma: 0.6, nu: 0.1 },
+  { blend: 1, bulging: 'swept-volume', sigma: 1 },
+];
+const CASES = [
+  // [model, stride (every n-th mesh vertex), method, modes]
+  ['bar', 10, 'somigliana', SOMIGLIANA_MODES],
+  ['star', 30, 'somigliana', SOMIGLIANA_MODES],
+  ['torus', 20, 'somigliana', SOMIGLIANA_MODES],
+  ['blob', 20, 'somigliana', SOMIGLIANA_MODES],
+  ['bar', 10, 'green', [{}]],
+  ['star', 30, 'green', [{}]],
+  ['torus', 20, 'green', [{}]],
+  ['blob', 20, 'mvc', [{}]],
+  ['star', 30, 'mvc', [{}]],
+  ['wave2d', 1, 'somigliana', SOMIGLIANA_MODES],
+  ['wave2d', 1, 'green', [{}]],
+  ['wave2d', 1, 'mvc', [{}]],
+];
+
+for (const [name, stride, method, modes] of CASES) {
+  test(`gpu: ${method} on ${name} matches the CPU f64 result within ${TOLERANCE} of the cage diameter over random poses`, async () => {
+    const seed = name.length * 1000 + method.length;
+    const r = await inPage((lib, a) => lib.compare(...a), [name, stride, method, modes, 3, seed]);
+    assert(r.points >= 100, `only ${r.points} points`);
+    const worst = Math.max(...r.cases.map((c) => c.deviation));
+    test.info().annotations.push({ type: 'deviation', description: `${worst.toExponential(2)} of the diameter, ${r.points} points, ${r.cases.length} frames` });
+    process.stdout.write(`  ${method} on ${name}: largest GPU − CPU f64 ${worst.toExponential(2)} of the diameter (${r.points} points, ${r.cases.length} frames)\n`);
+    for (const c of r.cases) {
+      const what = `${method} ${JSON.stringify(c.params)} frame ${c.frame} (seed ${seed}, ${r.points} points)`;
+      assert(c.finite, `${what}: a GPU position is not finite`);
+      assert(c.moved > 0.05, `${what}: the pose moved the points by only ${c.moved} of the diameter`);
+      assert(c.deviation <= TOLERANCE, `${what}: GPU − CPU f64 = ${c.deviation.toExponential(2)} of the diameter`);
+    }
+    assert(pageErrors().length === 0, pageErrors().join('\n'));
+  });
+}
+
+test('gpu: a parameter change with the same pose, then a new pose, each match the CPU', async () => {
+  const steps = await inPage((lib) => lib.paramChange('bar', 40, 11));
+  steps.forEach((s, i) => assert(s.deviation <= TOLERANCE, `step ${i}: ${s.deviation.toExponential(2)} of the diameter`));
+  steps.slice(1).forEach((s, i) => assert(s.changed > 1e-3, `step ${i + 1} left the points where step ${i} put them (${s.changed})`));
+});
+
+test('gpu: rows split across storage buffers give the same points; a limit below one block is refused', async () => {
+  const r = await inPage((lib) => lib.split('star', 60, 5));
+  assert(r.buffers[0] === 1 && r.buffers[1] >= 3, `buffers: ${r.buffers.join(' and ')}`);
+  assert(r.diff === 0, `split and unsplit results differ by ${r.diff}`);
+  assert(r.deviation <= TOLERANCE, `split result: ${r.deviation.toExponential(2)} of the diameter`);
+  assert(r.refusal?.code === 'gpu-memory', `refusal: ${JSON.stringify(r.refusal)}`);
+  assert(r.refusal.message.includes(String(r.block)) && r.refusal.message.includes(String(r.block - 4)), `the refusal does not name the bytes and the limit: ${r.refusal.message}`);
+});
+
+test('gpu: the vertex normals of the deformed mesh are the area-weighted normals of its positions', async () => {
+  const r = await inPage((lib) => lib.normals('bar', 3));
+  assert(r.vertices === 8010, `${r.vertices} vertices`);
+  assert(r.worst < 1e-3, `largest angle between GPU and recomputed normals: ${r.worst} rad`);
+  assert(r.unit < 1e-5, `a GPU normal is off unit length by ${r.unit}`);
+});
+
+test('gpu: createDeformer picks the GPU and says so', async () => {
+  const r = await inPage((lib) => lib.auto('torus', 50, 2));
+  assert(r.backend === 'gpu', `backend ${r.backend} (${r.reason})`);
+  assert(/^GPU \(.+\)$/.test(r.reason), `reason '${r.reason}'`);
+  assert(r.deviation <= TOLERANCE, `${r.deviation.toExponential(2)} of the diameter`);
+});
+
+test('gpu: 50 create/dispose cycles leave no buffer behind; a disposed deformer refuses to deform', async () => {
+  const r = await inPage((lib) => lib.cycles('torus', 100, 50));
+  assert(r.after === r.before, `live buffers ${r.before} before, ${r.after} after (${r.created} created)`);
+  assert(r.created > 50 * 5, `only ${r.created} buffers created`);
+  for (let i = 0; i < r.own.length; i += 2) {
+    assert(r.own[i] > 0 && r.own[i + 1] === 0, `cycle ${i / 2}: ${r.own[i]} buffers live, ${r.own[i + 1]} after dispose`);
+  }
+  const e = await inPage((lib) => lib.useAfterDispose('torus', 100));
+  assert(e?.code === 'disposed', `deform after dispose: ${JSON.stringify(e)}`);
+  const s = await inPage((lib) => lib.liveBuffers());
+  assert(s.error === null, `the device reported: ${s.error}`);
+  assert(pageErrors().length === 0, pageErrors().join('\n'));
+});
+
+test('gpu: without navigator.gpu, createDeformer falls back to the CPU workers and says why', async ({ browser }) => {
+  const p = await browser.newPage();
+  const errs = [];
+  watchErrors(p, errs, 'no-gpu page');
+  await p.addInitScript(() => Object.defineProperty(Navigator.prototype, 'gpu', { get: () => undefined, configurable: true }));
+  try {
+    await p.goto(new URL('models/MODELS.md', baseUrl()).href);
+    const r = await p.evaluate(
+      async ([url]) => {
+        const lib = await import(url);
+        await lib.setup();
+        const d3 = await lib.auto('torus', 50, 2);
+        const d2 = await lib.auto('wave2d', 1, 3);
+        return { d3, d2, gpu: navigator.gpu === undefined };
+      },
+      [MODULE],
+    );
+    assert(r.gpu, 'navigator.gpu is still there');
+    assert(r.d3.backend === 'cpu' && /^CPU, 2 workers: WebGPU is not available/.test(r.d3.reason), `3D: ${r.d3.backend}, '${r.d3.reason}'`);
+    assert(r.d2.backend === 'cpu' && /^CPU, this thread: WebGPU is not available/.test(r.d2.reason), `2D: ${r.d2.backend}, '${r.d2.reason}'`);
+    // The CPU path computes in f32 storage: within a few 1e-7 of the diameter (docs/math.md#precision).
+    assert(r.d3.deviation <= TOLERANCE && r.d2.deviation <= TOLERANCE, `CPU fallback deviations ${r.d3.deviation}, ${r.d2.deviation}`);
+    assert(errs.filter((e) => !e.includes('/favicon.ico')).length === 0, errs.join('\n'));
+  } finally {
+    await p.close();
+  }
+});
