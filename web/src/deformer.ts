@@ -1,4 +1,4 @@
-import { RawCoordinates, RawFrame, RawPrecompute, coordinatesFromBytes } from '../pkg/somigliana_core.js';
+import { RawCoordinates, RawFrame, RawPrecompute, coordinatesFormat, coordinatesFromBytes } from '../pkg/somigliana_core.js';
 import { Cage } from './cage.js';
 import { BULGING_CODE, METHOD_CODE, type Bulging, type Method } from './codes.generated.js';
 import { SomiglianaError, guard } from './errors.js';
@@ -190,6 +190,14 @@ export class CageDeformer {
       throw new SomiglianaError('bad-bytes', `${C}: unknown method code ${code}`);
     }
     return new CageDeformer(coords, method, cage);
+  }
+
+  /**
+   * The byte format version and library version that `toBytes` writes and `fromBytes`
+   * requires, as `"<format>/<library>"` (e.g. part of a cache key).
+   */
+  static bytesFormat(): string {
+    return guard('CageDeformer.bytesFormat', () => coordinatesFormat());
   }
 
   /**

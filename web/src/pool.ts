@@ -46,6 +46,14 @@ export interface PoolOptions {
    * bytes or its URL. @default the library's `.wasm`, compiled once per page and cached
    */
   wasm?: WebAssembly.Module | ArrayBuffer | URL | string;
+  /**
+   * Stored coordinates to read instead of computing them: the `toBytes()` of a pool for the same
+   * cage and points, one buffer per shard (the pool then has one worker per buffer). A buffer
+   * that `CageDeformer.fromBytes` refuses rejects with its typed error (`bad-bytes`,
+   * `version-mismatch`, `cage-mismatch`), as do shards that do not cover the points in order
+   * (`bad-bytes`).
+   */
+  stored?: readonly Uint8Array[];
 }
 
 /** A cage as flat arrays: xyz per vertex, 3 indices per triangle. */
@@ -70,6 +78,14 @@ interface Pending {
   failed: boolean;
 }
 
+interface Serializing {
+  parts: Uint8Array[];
+  left: number;
+  resolve: (parts: Uint8Array[]) => void;
+  reject: (e: Error) => void;
+  failed: boolean;
+}
+
 interface Shard {
   worker: Worker;
   start: number;
@@ -85,6 +101,7 @@ export class DeformerPool {
   readonly bytes: number;
   private shards: Shard[];
   private pending = new Map<number, Pending>();
+  private serializing = new Map<number, Serializing>();
   private nextId = 1;
 
   private constructor(shards: Shard[], method: Method, count: number, bytes: number) {
@@ -116,7 +133,11 @@ export class DeformerPool {
     const n = pts.length / 3;
     const hw = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 4;
     const want = options.workers ?? Math.min(hw, 8);
-    const count = Math.max(1, Math.min(Math.floor(want), Math.ceil(n / 64)));
+    const stored = options.stored;
+    if (stored && (stored.length === 0 || !stored.every((b) => b instanceof Uint8Array))) {
+      throw new SomiglianaError('bad-argument', `${C}: stored must be one Uint8Array per shard`);
+    }
+    const count = stored ? stored.length : Math.max(1, Math.min(Math.floor(want), Math.ceil(n / 64)));
     if (options.signal?.aborted) throw new SomiglianaError('cancelled', `${C}: computation cancelled`);
 
     let wasm: WebAssembly.Module | ArrayBuffer | string;
@@ -158,7 +179,18 @@ export class DeformerPool {
               );
             } else if (m.type === 'ready') {
               total += m.bytes;
-              if (++ready === count) finish(() => resolve(total));
+              if (stored) {
+                s.start = m.start;
+                s.end = m.start + m.count;
+              }
+              if (++ready === count) {
+                const gap = shards.findIndex((x, j) => x.start !== (j === 0 ? 0 : shards[j - 1].end));
+                if (stored && (gap >= 0 || shards[count - 1].end !== n)) {
+                  const at = gap >= 0 ? gap : count - 1;
+                  const r = shards[at];
+                  finish(() => reject(new SomiglianaError('bad-bytes', `${C}: stored shard ${at} holds points ${r.start}…${r.end - 1}, which do not continue the shards before it over the ${n} points`)));
+                } else finish(() => resolve(total));
+              }
             } else if (m.type === 'error') {
               finish(() => reject(revive(m.error)));
             }
@@ -168,7 +200,8 @@ export class DeformerPool {
             wasm,
             cagePositions,
             cageFaces,
-            points: pts,
+            points: stored ? new Float64Array(0) : pts,
+            stored: stored?.[k],
             range: [s.start, s.end],
             method,
             precision: options.precision,
@@ -204,13 +237,41 @@ export class DeformerPool {
     });
   }
 
+  /**
+   * The stored coordinates of every shard, in point order (`CageDeformer.toBytes()` of each
+   * worker's shard): keep them (e.g. in IndexedDB) and pass them back as `stored` to
+   * `DeformerPool.create` for the same cage and points.
+   */
+  toBytes(): Promise<Uint8Array[]> {
+    const C = 'DeformerPool.toBytes';
+    if (this.shards.length === 0) return Promise.reject(new SomiglianaError('disposed', `${C}: this DeformerPool was disposed`));
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.serializing.set(id, { parts: new Array<Uint8Array>(this.shards.length), left: this.shards.length, resolve, reject, failed: false });
+      for (const s of this.shards) s.worker.postMessage({ type: 'serialize', id } satisfies WorkerRequest);
+    });
+  }
+
   private onReply(shard: Shard, m: WorkerReply): void {
-    if (m.type !== 'result' && m.type !== 'error') return;
+    if (m.type !== 'result' && m.type !== 'error' && m.type !== 'stored') return;
     const id = m.id;
     if (id === undefined) {
       if (m.type === 'error') this.failAll(revive(m.error));
       return;
     }
+    const ser = this.serializing.get(id);
+    if (ser) {
+      if (m.type === 'error') {
+        if (!ser.failed) ser.reject(revive(m.error));
+        ser.failed = true;
+      } else if (m.type === 'stored') ser.parts[this.shards.indexOf(shard)] = m.stored;
+      if (--ser.left === 0) {
+        this.serializing.delete(id);
+        if (!ser.failed) ser.resolve(ser.parts);
+      }
+      return;
+    }
+    if (m.type === 'stored') return;
     const p = this.pending.get(id);
     if (!p) return;
     if (m.type === 'error') {
@@ -228,6 +289,8 @@ export class DeformerPool {
   private failAll(e: Error): void {
     for (const p of this.pending.values()) if (!p.failed) p.reject(e);
     this.pending.clear();
+    for (const p of this.serializing.values()) if (!p.failed) p.reject(e);
+    this.serializing.clear();
   }
 
   /** Frees every worker's wasm memory and terminates the workers. Safe to call twice. */

@@ -5,9 +5,13 @@
  * - `{ type: 'start', wasm, cagePositions, cageFaces, points, range, method, precision, memoryLimit, chunk }`
  *   loads the wasm core (`wasm`: a compiled `WebAssembly.Module`, bytes or a URL string),
  *   validates the cage and computes the coordinates of points `range` (global indices),
- *   posting `{ type: 'progress', done, total }` between chunks and finally `{ type: 'ready', bytes }`.
+ *   posting `{ type: 'progress', done, total }` between chunks and finally
+ *   `{ type: 'ready', bytes, start, count }`. With `stored` (bytes of `CageDeformer.toBytes`)
+ *   it reads those instead of computing (`points` and `range` are then unused).
  * - `{ type: 'deform', id, cage, params }` answers `{ type: 'result', id, positions }`
  *   (the shard's deformed points, xyz, its buffer transferred).
+ * - `{ type: 'serialize', id }` answers `{ type: 'stored', id, stored }` (the shard's
+ *   `CageDeformer.toBytes()`, its buffer transferred).
  * - `{ type: 'dispose' }` frees the wasm objects; the pool then terminates the worker.
  * Any failure answers `{ type: 'error', id?, error: { name, code, message } }`.
  *
@@ -32,6 +36,8 @@ export interface WorkerStart {
   precision?: 'f32' | 'f64';
   memoryLimit?: number;
   chunk?: number;
+  /** The shard's stored coordinates, read instead of computed. */
+  stored?: Uint8Array;
 }
 
 /** A deform request. */
@@ -42,7 +48,7 @@ export interface WorkerDeform {
   params: DeformParams;
 }
 
-export type WorkerRequest = WorkerStart | WorkerDeform | { type: 'dispose' };
+export type WorkerRequest = WorkerStart | WorkerDeform | { type: 'serialize'; id: number } | { type: 'dispose' };
 
 /** An error as it crosses the worker boundary. */
 export interface WorkerError {
@@ -53,7 +59,8 @@ export interface WorkerError {
 
 export type WorkerReply =
   | { type: 'progress'; done: number; total: number }
-  | { type: 'ready'; bytes: number }
+  | { type: 'ready'; bytes: number; start: number; count: number }
+  | { type: 'stored'; id: number; stored: Uint8Array }
   | { type: 'result'; id: number; positions: Float32Array }
   | { type: 'error'; id?: number; error: WorkerError };
 
@@ -77,6 +84,11 @@ function describe(e: unknown): WorkerError {
 async function start(m: WorkerStart): Promise<void> {
   await init(m.wasm instanceof ArrayBuffer ? new Uint8Array(m.wasm) : m.wasm);
   cage = Cage.mesh(m.cagePositions, m.cageFaces);
+  if (m.stored) {
+    deformer = CageDeformer.fromBytes(cage, m.stored);
+    scope.postMessage({ type: 'ready', bytes: deformer.bytes, start: deformer.start, count: deformer.count });
+    return;
+  }
   deformer = await CageDeformer.compute(cage, m.points, {
     method: m.method,
     range: m.range,
@@ -85,7 +97,7 @@ async function start(m: WorkerStart): Promise<void> {
     chunk: m.chunk,
     onProgress: (done, total) => scope.postMessage({ type: 'progress', done, total }),
   });
-  scope.postMessage({ type: 'ready', bytes: deformer.bytes });
+  scope.postMessage({ type: 'ready', bytes: deformer.bytes, start: deformer.start, count: deformer.count });
 }
 
 function deform(m: WorkerDeform): void {
@@ -101,6 +113,14 @@ scope.addEventListener('message', (ev) => {
   } else if (m.type === 'deform') {
     try {
       deform(m);
+    } catch (e) {
+      scope.postMessage({ type: 'error', id: m.id, error: describe(e) });
+    }
+  } else if (m.type === 'serialize') {
+    try {
+      if (!deformer) throw new Error('DeformerPool worker: serialize before the coordinates are ready');
+      const stored = deformer.toBytes();
+      scope.postMessage({ type: 'stored', id: m.id, stored }, [stored.buffer]);
     } catch (e) {
       scope.postMessage({ type: 'error', id: m.id, error: describe(e) });
     }

@@ -5,6 +5,10 @@ import type { Method } from '../../src/index.ts';
 import { DeformerPool } from '../../src/pool.ts';
 import type { Model } from './models.ts';
 import { ui } from './page.ts';
+import { CoordCache, cachedPool } from './coordcache.ts';
+
+/** The store of computed coordinates, shared by every model of the page. */
+const coordCache = new CoordCache();
 
 export const METHOD_NAMES: Record<Method, string> = { somigliana: 'Somigliana', green: 'Green', mvc: 'mean value' };
 
@@ -64,7 +68,8 @@ export class Precompute {
       show(0);
       ui.progress.hidden = false;
       try {
-        const pool = await DeformerPool.create({ positions: model.rest, faces: model.cage.faces }, model.mesh.positions, {
+        // Through the IndexedDB store (coordcache.ts): a reload reads what was computed.
+        const pool = await cachedPool(coordCache, { positions: model.rest, faces: model.cage.faces }, model.mesh.positions, {
           method,
           signal: abort.signal,
           onProgress: (done) => show(done),
