@@ -3,7 +3,7 @@
 
 use crate::cage::AnyCage;
 use crate::deform::step7::PoseCoefficients;
-use crate::deform::{somigliana2::pose2, somigliana3::pose3, Params};
+use crate::deform::{somigliana2::pose2, somigliana3::pose3, Params, Rotations};
 use crate::error::Error;
 use crate::layout::Precision;
 use crate::method::Method;
@@ -12,7 +12,8 @@ use crate::store::Coordinates;
 /// Builds the coefficients of `method` for the deformed cage `deformed` (flat, `dim`
 /// numbers per vertex, the rest cage's vertex order), for coordinates stored in
 /// `precision`. Validates the parameters (Somigliana only) and the pose (vertex count,
-/// finite coordinates).
+/// finite coordinates). With point rotations and β > 0 the coefficients are those of
+/// docs/math.md#point-rotations; at β = 0 both rotation modes are the global variant.
 pub fn build_coefficients(
     cage: &AnyCage,
     method: Method,
@@ -29,7 +30,12 @@ pub fn build_coefficients(
             match method {
                 Method::Somigliana => {
                     let pose = pose2(c, &def, params);
-                    PoseCoefficients::somigliana2(c, &def, &pose, params.nu, params.blend > 0.0, precision)
+                    if params.rotations == Rotations::Point && params.blend > 0.0 {
+                        let global = pose2(c, &def, &Params { blend: 0.0, ..*params });
+                        PoseCoefficients::somigliana2_point(c, &def, &pose, &global, params.nu, precision)
+                    } else {
+                        PoseCoefficients::somigliana2(c, &def, &pose, params.nu, params.blend > 0.0, precision)
+                    }
                 }
                 Method::Green => PoseCoefficients::green2(c, &def, precision),
                 Method::Mvc => PoseCoefficients::mvc(2, deformed, precision),
@@ -40,7 +46,12 @@ pub fn build_coefficients(
             match method {
                 Method::Somigliana => {
                     let pose = pose3(c, &def, params);
-                    PoseCoefficients::somigliana3(c, &def, &pose, params.nu, params.blend > 0.0, precision)
+                    if params.rotations == Rotations::Point && params.blend > 0.0 {
+                        let global = pose3(c, &def, &Params { blend: 0.0, ..*params });
+                        PoseCoefficients::somigliana3_point(c, &def, &pose, &global, params.nu, precision)
+                    } else {
+                        PoseCoefficients::somigliana3(c, &def, &pose, params.nu, params.blend > 0.0, precision)
+                    }
                 }
                 Method::Green => PoseCoefficients::green3(c, &def, precision),
                 Method::Mvc => PoseCoefficients::mvc(3, deformed, precision),

@@ -5,7 +5,7 @@
 //! or f64, in the row layout of [`crate::layout`].
 
 use crate::apply::dense::{apply_rows, StoreScalar};
-use crate::apply::{somigliana3, OutScalar};
+use crate::apply::{corotation, somigliana3, OutScalar};
 use crate::deform::step7::{Columns, Dense, Kernel, PoseCoefficients};
 use crate::kernels::kelvin::traction_factors;
 use crate::layout::{row_order, Layout, Precision};
@@ -152,6 +152,8 @@ impl Coordinates {
             (Data::F32(v), Kernel::Somigliana3Local(k)) => somigliana3::apply_local(v, k, l.vertices, l.faces, pc, out),
             (Data::F32(v), Kernel::Dense(d @ Dense { columns: Columns::F32(c), .. })) => apply_rows(v, c, n, d, pc, out),
             (Data::F64(v), Kernel::Dense(d @ Dense { columns: Columns::F64(c), .. })) => apply_rows(v, c, n, d, pc, out),
+            (Data::F32(v), Kernel::PointRotation(d @ Dense { columns: Columns::F32(c), .. })) => corotation::apply_rows(v, c, n, d, pc, out),
+            (Data::F64(v), Kernel::PointRotation(d @ Dense { columns: Columns::F64(c), .. })) => corotation::apply_rows(v, c, n, d, pc, out),
             _ => unreachable!("the precision was checked above"),
         }
     }

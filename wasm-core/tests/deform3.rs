@@ -54,7 +54,7 @@ fn bulging_and_blend_change_the_shape() {
     let pts = random_inside(&cage, &mut rng, 20);
     let (pos, _) = read_obj(&format!("{}/bar.pose-bend.obj", models_dir())).unwrap();
     let def: Vec<DVec3> = pos.chunks_exact(3).map(DVec3::from_slice).collect();
-    let base = Params { nu: 0.3, blend: 0.5, bulging: Bulging::SweptVolume, sigma: 1.0 };
+    let base = Params { nu: 0.3, blend: 0.5, bulging: Bulging::SweptVolume, sigma: 1.0, ..Params::default() };
     let b = deform(&cage, &pts, &def, &base);
     for p in [
         Params { nu: 0.1, ..base },
@@ -174,7 +174,7 @@ fn f32_kernels_match_f64_storage_on_every_mode() {
         }).collect();
         for blend in [0.0, 0.5, 1.0] {
             for (bulging, sigma, nu) in [(Bulging::None, 0.0, 0.0), (Bulging::SolidAngle, 1.0, 0.3), (Bulging::SweptVolume, 0.7, 0.45)] {
-                let p = Params { nu, blend, bulging, sigma };
+                let p = Params { nu, blend, bulging, sigma, ..Params::default() };
                 let f32s = build_coefficients(&any, Method::Somigliana, Precision::F32, &flat(&def), &p).unwrap();
                 let f64s = build_coefficients(&any, Method::Somigliana, Precision::F64, &flat(&def), &p).unwrap();
                 assert_eq!(matches!(f32s.kernel, Kernel::Somigliana3Global(_)), blend == 0.0, "{name}: the grouped kernel serves exactly the β = 0 frames");

@@ -41,7 +41,7 @@ fn all_params() -> Vec<Params> {
         for bulging in [Bulging::None, Bulging::SolidAngle, Bulging::SweptVolume] {
             for sigma in [0.0, 1.5] {
                 for nu in [0.0, 0.3, 0.45] {
-                    v.push(Params { nu, blend, bulging, sigma });
+                    v.push(Params { nu, blend, bulging, sigma, ..Params::default() });
                 }
             }
         }
@@ -235,7 +235,7 @@ fn f32_storage_matches_f64_storage_on_every_mode() {
         let mut k = 0;
         for blend in [0.0, 0.5, 1.0] {
             for (bulging, sigma) in [(Bulging::None, 0.0), (Bulging::SolidAngle, 1.0), (Bulging::SweptVolume, 0.7)] {
-                let p = Params { nu: nus[k], blend, bulging, sigma };
+                let p = Params { nu: nus[k], blend, bulging, sigma, ..Params::default() };
                 k += 1;
                 let f32s = build_coefficients(&any, Method::Somigliana, Precision::F32, &flat3(&def), &p).map_err(|e| TestCaseError::fail(e.to_string()))?;
                 let f64s = build_coefficients(&any, Method::Somigliana, Precision::F64, &flat3(&def), &p).map_err(|e| TestCaseError::fail(e.to_string()))?;

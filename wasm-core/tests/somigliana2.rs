@@ -180,7 +180,7 @@ fn parameters_change_the_deformation() {
     let cage = Cage2::new(&flat2(poly)).unwrap();
     let pts = vec![1.0, 1.0, 0.5, 1.5, 1.5, 0.3];
     let def = vec![DVec2::new(0.0, 0.0), DVec2::new(2.0, 0.3), DVec2::new(2.4, 2.2), DVec2::new(-0.3, 1.8)];
-    let base = Params { nu: 0.3, blend: 0.5, bulging: Bulging::SweptVolume, sigma: 1.0 };
+    let base = Params { nu: 0.3, blend: 0.5, bulging: Bulging::SweptVolume, sigma: 1.0, ..Params::default() };
     let b = deform_all(&cage, &pts, &def, &base);
     for p in [
         Params { nu: 0.1, ..base },

@@ -4,11 +4,13 @@
 //! - [`dense`]: one dot product of the row with each coefficient column, in storage order
 //!   (every method, dimension and precision);
 //! - [`somigliana3`]: the two structured 3D Somigliana kernels for f32 storage;
+//! - [`corotation`]: Somigliana with point rotations (docs/math.md#point-rotations);
 //! - [`lanes`]: the 4-lane f32 vectors both are written with.
 //!
 //! Each point's outputs are summed in f64; the deformed cage's centroid is added back at the
 //! end (`finish_point`), which keeps translations exact whatever the storage precision.
 
+pub mod corotation;
 pub mod dense;
 pub mod lanes;
 pub mod somigliana3;

@@ -10,6 +10,7 @@
 //! B. K. P. Horn, *Closed-form solution of absolute orientation using unit quaternions*,
 //! JOSA A 4(4), 1987.
 
+pub mod corotation;
 pub mod linalg;
 pub mod params;
 pub mod similarity;
@@ -17,4 +18,4 @@ pub mod somigliana2;
 pub mod somigliana3;
 pub mod step7;
 
-pub use params::{Bulging, Params};
+pub use params::{Bulging, Params, Rotations};

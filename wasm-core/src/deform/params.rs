@@ -42,8 +42,48 @@ impl Bulging {
     }
 }
 
+/// Which rotation the vertex coordinates of a point are evaluated in
+/// (docs/math.md#point-rotations). The discriminant is the code that crosses the wasm
+/// boundary; the TypeScript table (web/src/codes.generated.ts) is generated from
+/// [`Rotations::ALL`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rotations {
+    /// The paper's scheme: every vertex term in its own vertex rotation `R_i`, then the
+    /// per-point solve with `M(x) = Σ R_i T_i R_iᵀ`.
+    Vertex = 0,
+    /// One rotation per point, the Cayley average of the vertex rotations weighted by the
+    /// point's double-layer weights; no per-point solve (`M = I`).
+    Point = 1,
+}
+
+impl Rotations {
+    /// Every mode, in code order.
+    pub const ALL: [Rotations; 2] = [Rotations::Vertex, Rotations::Point];
+
+    /// The integer code of the wasm boundary.
+    pub fn code(self) -> u32 {
+        self as u32
+    }
+
+    /// From the integer code of the wasm boundary.
+    pub fn from_code(c: u32) -> Result<Rotations, Error> {
+        Rotations::ALL.into_iter().find(|r| r.code() == c).ok_or_else(|| Error::BadArgument {
+            message: format!("unknown rotations code {c}; expected {}", one_of(Rotations::ALL.map(|r| r.code().to_string()))),
+        })
+    }
+
+    /// The name, as the TypeScript `Rotations` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Rotations::Vertex => "vertex",
+            Rotations::Point => "point",
+        }
+    }
+}
+
 /// Somigliana deformation parameters. `Params::default()` is the default of docs/math.md#deformation-pipeline:
-/// ν = 0.3, blend 0 (one global rotation), swept-volume bulging with σ = 0 (no bulging).
+/// ν = 0.3, blend 0 (one global rotation), swept-volume bulging with σ = 0 (no bulging),
+/// the paper's vertex rotations.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Params {
     /// Poisson ratio ν ∈ [0, 0.5).
@@ -54,11 +94,13 @@ pub struct Params {
     pub bulging: Bulging,
     /// Bulging strength σ ≥ 0.
     pub sigma: f64,
+    /// Where the vertex rotations act (docs/math.md#point-rotations); no effect at β = 0.
+    pub rotations: Rotations,
 }
 
 impl Default for Params {
     fn default() -> Self {
-        Params { nu: 0.3, blend: 0.0, bulging: Bulging::SweptVolume, sigma: 0.0 }
+        Params { nu: 0.3, blend: 0.0, bulging: Bulging::SweptVolume, sigma: 0.0, rotations: Rotations::Vertex }
     }
 }
 

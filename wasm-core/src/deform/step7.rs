@@ -56,6 +56,10 @@ pub enum Kernel {
     /// `c₁ R_i w_i` of its antisymmetric part from the 3 `w` numbers, 9) and per face 12 (rhs
     /// from each of the 4), grouped by four like the rows ([`crate::apply::somigliana3`]).
     Somigliana3Local(Vec<f32>),
+    /// Somigliana with point rotations, β > 0 (docs/math.md#point-rotations), either
+    /// precision: `d` face columns, the Cayley columns and `d³` columns `Z_ab` over the vertex
+    /// numbers ([`super::corotation`], applied by [`crate::apply::corotation`]).
+    PointRotation(Dense),
 }
 
 /// The dense coefficient matrix: `width` columns of `row_len`, column-major, each column in
@@ -79,7 +83,7 @@ pub enum Columns {
 
 /// The dense coefficients while they are built: row-major, in the logical order of the
 /// stored numbers.
-struct DenseRows {
+pub(crate) struct DenseRows {
     width: usize,
     m_len: usize,
     sections: [(usize, usize); 2],
@@ -95,13 +99,23 @@ impl DenseRows {
         DenseRows { width, m_len, sections, coef: vec![0.0; row_len * width] }
     }
 
-    fn set(&mut self, row: usize, vals: &[f64]) {
+    /// `width` columns; the columns after the first `dim` read the first `m_len` numbers.
+    pub(crate) fn with_width(width: usize, m_len: usize, sections: [(usize, usize); 2]) -> DenseRows {
+        let row_len = sections[0].0 * sections[0].1 + sections[1].0 * sections[1].1;
+        DenseRows { width, m_len, sections, coef: vec![0.0; row_len * width] }
+    }
+
+    pub(crate) fn row_len(&self) -> usize {
+        self.coef.len() / self.width
+    }
+
+    pub(crate) fn set(&mut self, row: usize, vals: &[f64]) {
         let w = self.width;
         self.coef[row * w..row * w + vals.len()].copy_from_slice(vals);
     }
 
     /// Transposes the rows into the column-major, grouped order applied.
-    fn finish(self, precision: Precision) -> Dense {
+    pub(crate) fn finish(self, precision: Precision) -> Dense {
         let w = self.width;
         let n = self.coef.len() / w;
         let order = row_order(self.sections);
@@ -393,10 +407,10 @@ fn centroid(dim: usize, v: &[f64]) -> [f64; 3] {
     c
 }
 
-fn centroid2(v: &[DVec2]) -> DVec2 {
+pub(crate) fn centroid2(v: &[DVec2]) -> DVec2 {
     v.iter().copied().sum::<DVec2>() / v.len() as f64
 }
 
-fn centroid3(v: &[DVec3]) -> DVec3 {
+pub(crate) fn centroid3(v: &[DVec3]) -> DVec3 {
     v.iter().copied().sum::<DVec3>() / v.len() as f64
 }

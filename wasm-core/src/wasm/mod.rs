@@ -15,7 +15,7 @@ use crate::cage::AnyCage;
 use crate::cage2::Cage2;
 use crate::cage3::Cage3;
 use crate::deform::step7::PoseCoefficients;
-use crate::deform::{Bulging, Params};
+use crate::deform::{Bulging, Params, Rotations};
 use crate::engine::{build_coefficients, check_output};
 use crate::error::Error;
 use crate::layout::{Layout, Precision};
@@ -216,7 +216,7 @@ pub struct RawCoordinates {
 }
 
 fn params_of(nu: f64, blend: f64, bulging: u32, sigma: f64) -> Result<Params, Error> {
-    Ok(Params { nu, blend, bulging: Bulging::from_code(bulging)?, sigma })
+    Ok(Params { nu, blend, bulging: Bulging::from_code(bulging)?, sigma, rotations: Rotations::Vertex })
 }
 
 #[wasm_bindgen]
@@ -273,9 +273,11 @@ impl RawCoordinates {
     }
 
     /// Builds the coefficients of one pose of the deformed cage (flat, rest vertex order)
-    /// for coordinates like these. `bulging`: a `Bulging` code.
-    pub fn frame(&self, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64) -> Result<RawFrame, JsError> {
-        let p = params_of(nu, blend, bulging, sigma).map_err(js_err)?;
+    /// for coordinates like these. `bulging`: a `Bulging` code; `rotations`: a `Rotations`
+    /// code (absent: the paper's vertex rotations).
+    pub fn frame(&self, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64, rotations: Option<u32>) -> Result<RawFrame, JsError> {
+        let mut p = params_of(nu, blend, bulging, sigma).map_err(js_err)?;
+        p.rotations = Rotations::from_code(rotations.unwrap_or(0)).map_err(js_err)?;
         let method = self.coords.layout.method;
         let coefficients = build_coefficients(&self.cage, method, self.coords.precision(), deformed, &p).map_err(js_err)?;
         Ok(RawFrame { coefficients, method, deformed: deformed.to_vec(), params: p })

@@ -1,0 +1,383 @@
+//! Property tests of the point rotations (docs/math.md#point-rotations), for every
+//! β × bulging × σ × ν combination, in 2D and 3D, on fixed and random cages:
+//! - identity at rest, similarity invariance and equivariance, as for the paper's scheme;
+//! - β = 0 is the global variant bit for bit, and the mode is continuous in β there;
+//! - half turns give finite points; collapsed poses give finite points or a typed error;
+//! - the kernel equals the defining per-point formula evaluated from the stored row
+//!   (`recombine`, `face_kn`, the pose's vertex rotations and the β = 0 magnitudes);
+//! - f32 storage stays within 2e-5 of the cage size of f64 storage;
+//! - the mode matters: on a bend it differs from the paper's scheme at β > 0.
+//!
+//! Seeds: see `prop_support` (fixed, `PROPTEST_RNG_SEED` overrides, printed on failure).
+
+mod common;
+mod prop_support;
+
+use common::shapes3::{bar_cage, cube, icosphere};
+use common::{flat2, flat3};
+use glam::{DMat2, DMat3, DQuat, DVec2, DVec3};
+use prop_support::check;
+use prop_support::geometry::*;
+use proptest::prelude::*;
+use somigliana_core::cage2::Cage2;
+use somigliana_core::cage3::Cage3;
+use somigliana_core::coords::{somigliana2 as s2, somigliana3 as s3};
+use somigliana_core::deform::linalg::cayley_vector;
+use somigliana_core::deform::somigliana2::pose2;
+use somigliana_core::deform::somigliana3::pose3;
+use somigliana_core::deform::step7::Kernel;
+use somigliana_core::deform::{Bulging, Params, Rotations};
+use somigliana_core::engine::{build_coefficients, deform_f64};
+use somigliana_core::store::Coordinates;
+use somigliana_core::{precompute, AnyCage, Method, Precision, PrecomputeOptions};
+use std::f64::consts::PI;
+
+/// Every parameter combination, with point rotations.
+fn all_params() -> Vec<Params> {
+    let mut v = Vec::new();
+    for blend in [0.0, 0.5, 1.0] {
+        for bulging in [Bulging::None, Bulging::SolidAngle, Bulging::SweptVolume] {
+            for sigma in [0.0, 1.5] {
+                for nu in [0.0, 0.3, 0.45] {
+                    v.push(Params { nu, blend, bulging, sigma, rotations: Rotations::Point });
+                }
+            }
+        }
+    }
+    v
+}
+const COMBOS: usize = 54;
+
+fn coords(any: &AnyCage, pts: &[f64], precision: Precision) -> Result<Coordinates, TestCaseError> {
+    let n = pts.len() / any.dim();
+    let opts = PrecomputeOptions { precision, ..Default::default() };
+    precompute(any, Method::Somigliana, pts, 0..n, opts, None).map_err(|e| TestCaseError::fail(format!("precompute: {e}")))
+}
+
+fn deform(any: &AnyCage, coords: &Coordinates, def: &[f64], p: &Params) -> Result<Vec<f64>, TestCaseError> {
+    let mut out = vec![0.0; coords.count * any.dim()];
+    deform_f64(any, coords, def, p, &mut out).map_err(|e| TestCaseError::fail(format!("deform: {e}")))?;
+    Ok(out)
+}
+
+fn cage3() -> impl Strategy<Value = (String, Cage3)> {
+    let fixed = (0usize..3).prop_map(|i| match i {
+        0 => ("cube".to_string(), cube(DVec3::ZERO, DVec3::ONE)),
+        1 => ("bar".to_string(), bar_cage()),
+        _ => ("icosphere".to_string(), icosphere(1)),
+    });
+    let random = random_mesh().prop_map(|(name, v, f, _)| {
+        let c = Cage3::new(&flat3(&v), &idx(&f)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        (name, c)
+    });
+    prop_oneof![2 => fixed, 1 => random]
+}
+
+fn inside3(cage: &Cage3, samples: &[(f64, f64, f64)]) -> Vec<f64> {
+    let (lo, hi) = common::bounds3(&cage.verts);
+    samples
+        .iter()
+        .map(|(u, v, w)| lo + (hi - lo) * DVec3::new(*u, *v, *w))
+        .filter(|p| cage.contains(*p) && cage.boundary_distance(*p) > 1e-3 * cage.diameter)
+        .flat_map(|p| p.to_array())
+        .collect()
+}
+
+fn samples3(n: usize) -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
+    prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0), n)
+}
+
+fn jitter(n: usize, r: f64) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(-r..r, n)
+}
+
+fn similarity3() -> impl Strategy<Value = Sim3> {
+    let q = prop_oneof![4 => rotation(), 1 => rotation().prop_map(|q| DQuat::from_axis_angle(q.xyz().normalize_or(DVec3::Z), PI))];
+    (0.3f64..3.0, q, -5.0f64..5.0, -5.0f64..5.0, -5.0f64..5.0).prop_map(|(s, q, x, y, z)| Sim3 { s, q, t: DVec3::new(x, y, z) })
+}
+
+fn cage2() -> impl Strategy<Value = (String, Cage2)> {
+    let fixed = (0usize..4).prop_map(|i| {
+        let (name, v) = common::polygons().swap_remove(i);
+        (name.to_string(), v)
+    });
+    let shape = prop_oneof![fixed, convex_polygon(12).prop_map(|v| ("random convex".to_string(), v)), star_polygon(12).prop_map(|v| ("random star-shaped".to_string(), v))];
+    (shape, any::<bool>()).prop_map(|((name, mut v), reverse)| {
+        if reverse {
+            v.reverse();
+        }
+        let c = Cage2::new(&flat2(&v)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        (name, c)
+    })
+}
+
+fn similarity2() -> impl Strategy<Value = Sim2> {
+    let angle = prop_oneof![4 => -3.1f64..3.1, 1 => Just(PI)];
+    (0.3f64..3.0, angle, -5.0f64..5.0, -5.0f64..5.0).prop_map(|(s, angle, x, y)| Sim2 { s, angle, t: DVec2::new(x, y) })
+}
+
+fn points2(cage: &Cage2, probes: &[Probe2]) -> Vec<f64> {
+    place2(cage, probes).iter().flat_map(|(p, _)| [p.x, p.y]).collect()
+}
+
+/// A generic 3D pose: every vertex moved, and a bend.
+fn pose_of3(cage: &Cage3, jit: &[f64]) -> Vec<DVec3> {
+    let d = cage.diameter;
+    cage.verts.iter().enumerate().map(|(i, v)| *v + DVec3::from_slice(&jit[(3 * i) % (jit.len() - 2)..]) * d + DVec3::new(0.0, 0.1 * v.x * v.x / d, 0.0)).collect()
+}
+
+fn pose_of2(cage: &Cage2, jit: &[f64]) -> Vec<DVec2> {
+    let d = cage.diameter;
+    cage.verts.iter().enumerate().map(|(i, v)| *v + DVec2::new(jit[(2 * i) % jit.len()], jit[(2 * i + 1) % jit.len()]) * d / 2.0).collect()
+}
+
+#[test]
+fn similarity_guarantees_3d_for_every_mode() {
+    let input = (cage3(), samples3(40), jitter(3 * 64, 0.08), prop::collection::vec(similarity3(), COMBOS));
+    check("3D point rotations: rest, similarity and equivariance", 10, input, |((name, cage), samples, jit, sims)| {
+        let any = AnyCage::D3(cage.clone());
+        let pts = inside3(&cage, &samples);
+        prop_assume!(pts.len() >= 3 * 4);
+        let coords = coords(&any, &pts, Precision::F64)?;
+        let def = pose_of3(&cage, &jit);
+        let tol = 1e-9 * cage.diameter;
+        for (p, sim) in all_params().iter().zip(&sims) {
+            let tag = format!("{name} {p:?} {sim:?}");
+            let rest = deform(&any, &coords, &flat3(&cage.verts), p)?;
+            let moved = rest.iter().zip(&pts).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            prop_assert!(moved < tol, "{tag}: the rest pose moved a point by {moved:e}");
+            let simcage: Vec<DVec3> = cage.verts.iter().map(|v| sim.apply(*v)).collect();
+            let out = deform(&any, &coords, &flat3(&simcage), p)?;
+            for i in 0..pts.len() / 3 {
+                let want = sim.apply(DVec3::from_slice(&pts[3 * i..]));
+                let got = DVec3::from_slice(&out[3 * i..]);
+                prop_assert!((got - want).length() < tol * sim.s, "{tag}: similar cage: {got:?} vs {want:?}");
+            }
+            let base = deform(&any, &coords, &flat3(&def), p)?;
+            let moved: Vec<DVec3> = def.iter().map(|v| sim.apply(*v)).collect();
+            let out = deform(&any, &coords, &flat3(&moved), p)?;
+            for i in 0..pts.len() / 3 {
+                let want = sim.apply(DVec3::from_slice(&base[3 * i..]));
+                let got = DVec3::from_slice(&out[3 * i..]);
+                prop_assert!((got - want).length() < tol * sim.s, "{tag}: equivariance: {got:?} vs {want:?}");
+            }
+        }
+        Ok(())
+    });
+}
+
+#[test]
+fn similarity_guarantees_2d_for_every_mode() {
+    let input = (cage2(), prop::collection::vec(probe2(&[1e-3]), 24), jitter(2 * 16, 0.2), prop::collection::vec(similarity2(), COMBOS));
+    check("2D point rotations: rest, similarity and equivariance", 16, input, |((name, cage), probes, jit, sims)| {
+        let any = AnyCage::D2(cage.clone());
+        let pts = points2(&cage, &probes);
+        prop_assume!(pts.len() >= 2 * 4);
+        let coords = coords(&any, &pts, Precision::F64)?;
+        let def = pose_of2(&cage, &jit);
+        let tol = 1e-9 * cage.diameter;
+        for (p, sim) in all_params().iter().zip(&sims) {
+            let tag = format!("{name} {p:?} {sim:?}");
+            let rest = deform(&any, &coords, &flat2(&cage.verts), p)?;
+            let moved = rest.iter().zip(&pts).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            prop_assert!(moved < 1e-10 * cage.diameter, "{tag}: the rest pose moved a point by {moved:e}");
+            let simcage: Vec<DVec2> = cage.verts.iter().map(|v| sim.apply(*v)).collect();
+            let out = deform(&any, &coords, &flat2(&simcage), p)?;
+            for i in 0..pts.len() / 2 {
+                let want = sim.apply(DVec2::new(pts[2 * i], pts[2 * i + 1]));
+                let got = DVec2::new(out[2 * i], out[2 * i + 1]);
+                prop_assert!((got - want).length() < tol * sim.s, "{tag}: similar cage: {got:?} vs {want:?}");
+            }
+            let base = deform(&any, &coords, &flat2(&def), p)?;
+            let moved: Vec<DVec2> = def.iter().map(|v| sim.apply(*v)).collect();
+            let out = deform(&any, &coords, &flat2(&moved), p)?;
+            for i in 0..pts.len() / 2 {
+                let want = sim.apply(DVec2::new(base[2 * i], base[2 * i + 1]));
+                let got = DVec2::new(out[2 * i], out[2 * i + 1]);
+                prop_assert!((got - want).length() < tol * sim.s, "{tag}: equivariance: {got:?} vs {want:?}");
+            }
+        }
+        Ok(())
+    });
+}
+
+/// β = 0 gives the global variant bit for bit in both storage precisions, β = 1e-12 within
+/// 1e-10 of the cage size of it, and the point mode is a different deformation at β > 0.
+#[test]
+fn beta_zero_is_the_global_variant_and_the_mode_is_continuous() {
+    let input = (cage3(), samples3(30), jitter(3 * 64, 0.1), cage2(), prop::collection::vec(probe2(&[1e-2]), 16), jitter(2 * 16, 0.2));
+    check("β = 0 is the global variant; continuity in β", 10, input, |((n3, c3), samples, jit3, (n2, c2), probes, jit2)| {
+        let cases = [
+            (n3, AnyCage::D3(c3.clone()), inside3(&c3, &samples), flat3(&pose_of3(&c3, &jit3)), c3.diameter),
+            (n2, AnyCage::D2(c2.clone()), points2(&c2, &probes), flat2(&pose_of2(&c2, &jit2)), c2.diameter),
+        ];
+        for (name, any, pts, def, d) in cases {
+            prop_assume!(pts.len() >= 2 * any.dim());
+            for precision in [Precision::F32, Precision::F64] {
+                let c = coords(&any, &pts, precision)?;
+                for p in all_params().into_iter().filter(|p| p.blend == 0.0) {
+                    let vertex = Params { rotations: Rotations::Vertex, ..p };
+                    let (mut a, mut b) = (vec![0.0; pts.len()], vec![0.0; pts.len()]);
+                    deform_f64(&any, &c, &def, &p, &mut a).map_err(|e| TestCaseError::fail(e.to_string()))?;
+                    deform_f64(&any, &c, &def, &vertex, &mut b).map_err(|e| TestCaseError::fail(e.to_string()))?;
+                    prop_assert!(a == b, "{name} {p:?} {precision:?}: β = 0 differs from the global variant");
+                    let near = deform(&any, &c, &def, &Params { blend: 1e-12, ..p })?;
+                    let gap = near.iter().zip(&a).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                    let tol = if precision == Precision::F64 { 1e-10 } else { 2e-5 };
+                    prop_assert!(gap < tol * d, "{name} {p:?} {precision:?}: β = 1e-12 is {gap:e} from β = 0");
+                }
+            }
+            let c = coords(&any, &pts, Precision::F64)?;
+            let p = Params { blend: 1.0, rotations: Rotations::Point, ..Params::default() };
+            let pc = build_coefficients(&any, Method::Somigliana, Precision::F64, &def, &p).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            prop_assert!(matches!(pc.kernel, Kernel::PointRotation(_)), "{name}: the point-rotation kernel serves β > 0");
+            let point = deform(&any, &c, &def, &p)?;
+            let vertex = deform(&any, &c, &def, &Params { rotations: Rotations::Vertex, ..p })?;
+            let gap = point.iter().zip(&vertex).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            prop_assert!(gap > 1e-6 * d, "{name}: at β = 1 the point rotations change nothing ({gap:e})");
+        }
+        Ok(())
+    });
+}
+
+/// The kernel against the defining formula, evaluated per point from the stored row:
+/// `P = R cay(Σ q_i c_i / Σ q_i)`, `x̃ = P [Σ T_i Pᵀ ṽ_i + Σ m̄_k K_k n⁰_k]` (3D).
+#[test]
+fn kernel_matches_the_per_point_formula_3d() {
+    let input = (cage3(), samples3(20), jitter(3 * 64, 0.15), 0.05f64..1.0, 0.0f64..0.45);
+    check("3D point-rotation kernel = per-point formula", 16, input, |((name, cage), samples, jit, blend, nu)| {
+        let any = AnyCage::D3(cage.clone());
+        let pts = inside3(&cage, &samples);
+        prop_assume!(!pts.is_empty());
+        let c = coords(&any, &pts, Precision::F64)?;
+        let def = pose_of3(&cage, &jit);
+        let p = Params { nu, blend, bulging: Bulging::SweptVolume, sigma: 1.0, rotations: Rotations::Point };
+        let out = deform(&any, &c, &flat3(&def), &p)?;
+        let pose = pose3(&cage, &def, &p);
+        let global = pose3(&cage, &def, &Params { blend: 0.0, ..p });
+        let (nv, nf) = (cage.len(), cage.faces.len());
+        let n0 = cage.normals_of(&cage.verts);
+        let r = pose.similarity.rotation;
+        for i in 0..c.count {
+            let row = c.row(i);
+            let q: Vec<f64> = (0..nv).map(|j| row[9 * j] + row[9 * j + 1] + row[9 * j + 2]).collect();
+            let avg = (0..nv).map(|j| q[j] * cayley_vector(r.conjugate() * pose.vertex_rotation[j])).sum::<DVec3>() / q.iter().sum::<f64>();
+            let pm = DMat3::from_quat(r * DQuat::from_xyzw(avg.x, avg.y, avg.z, 1.0).normalize());
+            let mut y = DVec3::ZERO;
+            for j in 0..nv {
+                y += s3::recombine(&row[9 * j..9 * j + 9], nu) * (pm.transpose() * def[j]);
+            }
+            for k in 0..nf {
+                y += s3::face_kn(&row[9 * nv + 4 * k..9 * nv + 4 * k + 4], n0[k], nu) * global.balanced[k];
+            }
+            let want = pm * y;
+            let got = DVec3::from_slice(&out[3 * i..]);
+            prop_assert!((got - want).length() < 1e-10 * cage.diameter, "{name} β {blend} ν {nu}: point {i}: {got:?} vs {want:?}");
+        }
+        Ok(())
+    });
+}
+
+#[test]
+fn kernel_matches_the_per_point_formula_2d() {
+    let input = (cage2(), prop::collection::vec(probe2(&[1e-2]), 16), jitter(2 * 16, 0.2), 0.05f64..1.0, 0.0f64..0.45);
+    check("2D point-rotation kernel = per-point formula", 24, input, |((name, cage), probes, jit, blend, nu)| {
+        let any = AnyCage::D2(cage.clone());
+        let pts = points2(&cage, &probes);
+        prop_assume!(!pts.is_empty());
+        let c = coords(&any, &pts, Precision::F64)?;
+        let def = pose_of2(&cage, &jit);
+        let p = Params { nu, blend, bulging: Bulging::SolidAngle, sigma: 1.0, rotations: Rotations::Point };
+        let out = deform(&any, &c, &flat2(&def), &p)?;
+        let pose = pose2(&cage, &def, &p);
+        let global = pose2(&cage, &def, &Params { blend: 0.0, ..p });
+        let nv = cage.len();
+        let n0 = cage.normals_of(&cage.verts);
+        let phi = pose.similarity.angle;
+        for i in 0..c.count {
+            let row = c.row(i);
+            let q: Vec<f64> = (0..nv).map(|j| row[4 * j] + row[4 * j + 1]).collect();
+            let t = (0..nv).map(|j| q[j] * (0.5 * (pose.vertex_angle[j] - phi)).tan()).sum::<f64>() / q.iter().sum::<f64>();
+            let pm = DMat2::from_angle(phi + 2.0 * t.atan());
+            let mut y = DVec2::ZERO;
+            for j in 0..nv {
+                y += s2::recombine(&row[4 * j..4 * j + 4], nu) * (pm.transpose() * def[j]);
+            }
+            for k in 0..nv {
+                y += s2::face_kn(&row[4 * nv + 3 * k..4 * nv + 3 * k + 3], n0[k], nu) * global.balanced[k];
+            }
+            let want = pm * y;
+            let got = DVec2::new(out[2 * i], out[2 * i + 1]);
+            prop_assert!((got - want).length() < 1e-10 * cage.diameter, "{name} β {blend} ν {nu}: point {i}: {got:?} vs {want:?}");
+        }
+        Ok(())
+    });
+}
+
+/// A part of the cage turned by π (the Cayley map's singularity) gives finite points, and
+/// the whole cage turned by π maps the points exactly.
+#[test]
+fn half_turns_stay_finite() {
+    let input = (cage3(), rotation(), samples3(12), cage2(), -PI..PI, prop::collection::vec(probe2(&[1e-2]), 12));
+    check("point rotations: half turns give finite points", 16, input, |((name, cage), q, samples, (n2, c2), dir, probes)| {
+        let n = q * DVec3::Z;
+        let c = cage.verts.iter().sum::<DVec3>() / cage.len() as f64;
+        let half = DQuat::from_axis_angle(n, PI);
+        let def: Vec<DVec3> = cage.verts.iter().map(|v| if (*v - c).dot(n) > 0.0 { c + half * (*v - c) } else { *v }).collect();
+        let turned: Vec<DVec3> = cage.verts.iter().map(|v| c + half * (*v - c)).collect();
+        let any = AnyCage::D3(cage.clone());
+        let pts = inside3(&cage, &samples);
+        prop_assume!(!pts.is_empty());
+        let co = coords(&any, &pts, Precision::F64)?;
+        let n2d = DVec2::new(dir.cos(), dir.sin());
+        let cc = c2.verts.iter().sum::<DVec2>() / c2.len() as f64;
+        // The vertices on one side, turned by π about their own centre.
+        let side: Vec<bool> = c2.verts.iter().map(|v| (*v - cc).dot(n2d) > 0.0).collect();
+        prop_assume!(side.iter().any(|s| *s));
+        let cs = c2.verts.iter().zip(&side).filter(|(_, s)| **s).map(|(v, _)| *v).sum::<DVec2>() / side.iter().filter(|s| **s).count() as f64;
+        let def2: Vec<DVec2> = c2.verts.iter().zip(&side).map(|(v, s)| if *s { 2.0 * cs - *v } else { *v }).collect();
+        let any2 = AnyCage::D2(c2.clone());
+        let pts2 = points2(&c2, &probes);
+        prop_assume!(!pts2.is_empty());
+        let co2 = coords(&any2, &pts2, Precision::F64)?;
+        for p in all_params() {
+            let out = deform(&any, &co, &flat3(&def), &p)?;
+            prop_assert!(out.iter().all(|x| x.is_finite()), "{name} {p:?}: non-finite point");
+            let out = deform(&any, &co, &flat3(&turned), &p)?;
+            for i in 0..pts.len() / 3 {
+                let want = c + half * (DVec3::from_slice(&pts[3 * i..]) - c);
+                prop_assert!((DVec3::from_slice(&out[3 * i..]) - want).length() < 1e-9 * cage.diameter, "{name} {p:?}: half-turn similarity");
+            }
+            let out = deform(&any2, &co2, &flat2(&def2), &p)?;
+            prop_assert!(out.iter().all(|x| x.is_finite()), "{n2} {p:?}: non-finite point");
+        }
+        Ok(())
+    });
+}
+
+/// f32 storage (the same kernel on f32 columns) against f64 storage.
+#[test]
+fn f32_storage_matches_f64_storage() {
+    let input = (cage3(), samples3(40), rotation(), jitter(3 * 64, 0.2), 0.0f64..0.45);
+    check("point rotations: f32 storage within 2e-5 of f64", 12, input, |((name, cage), samples, q, jit, nu)| {
+        let any = AnyCage::D3(cage.clone());
+        let pts = inside3(&cage, &samples);
+        let n = pts.len() / 3;
+        let (c32, c64) = (coords(&any, &pts, Precision::F32)?, coords(&any, &pts, Precision::F64)?);
+        let def: Vec<DVec3> = cage.verts.iter().enumerate().map(|(i, v)| q * (*v * 1.3) + DVec3::new(0.4, -2.0, 1.0) + DVec3::from_slice(&jit[(3 * i) % (jit.len() - 2)..]) * cage.diameter).collect();
+        for blend in [0.5, 1.0] {
+            for (bulging, sigma) in [(Bulging::None, 0.0), (Bulging::SolidAngle, 1.0), (Bulging::SweptVolume, 0.7)] {
+                let p = Params { nu, blend, bulging, sigma, rotations: Rotations::Point };
+                let f32s = build_coefficients(&any, Method::Somigliana, Precision::F32, &flat3(&def), &p).map_err(|e| TestCaseError::fail(e.to_string()))?;
+                let f64s = build_coefficients(&any, Method::Somigliana, Precision::F64, &flat3(&def), &p).map_err(|e| TestCaseError::fail(e.to_string()))?;
+                prop_assert!(matches!(f32s.kernel, Kernel::PointRotation(_)), "{name}: f32 frames use the point-rotation kernel");
+                let (mut a, mut b) = (vec![0f32; 3 * n], vec![0f64; 3 * n]);
+                c32.apply_f32(&f32s, &mut a);
+                c64.apply_f64(&f64s, &mut b);
+                let worst = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((*x as f64 - y).abs()));
+                prop_assert!(worst <= 2e-5 * cage.diameter, "{name} {p:?}: f32 deviates by {worst:e}");
+            }
+        }
+        Ok(())
+    });
+}
