@@ -305,3 +305,114 @@ export async function auto(name, stride, seed) {
     d.dispose();
   }
 }
+
+async function objAt(url) {
+  const r = await fetch(url);
+  if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
+  return parseObj(await r.text(), url);
+}
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+
+/**
+ * The benchmark of one case (scripts/bench-browser-gpu.mjs): the mesh's vertices strictly
+ * inside the cage (the first `limit` of them when given), stored in f64 (the CPU f64 reference;
+ * the GPU gets them as f32). For each blend: the GPU pass (median of `rounds`, timestamp queries
+ * where the device has them), a whole GPU frame with read-back, the CPU pool with 1 and with
+ * `workers` workers (f32), and the largest |GPU − CPU f64| relative to the cage diameter.
+ */
+export async function bench({ meshUrl, cageUrl, poseUrl, blends, rounds, limit, workers }) {
+  const s = await setup();
+  const [mesh, cageObj, poseObj] = await Promise.all([objAt(meshUrl), objAt(cageUrl), objAt(poseUrl)]);
+  const cage = Cage.mesh(cageObj.positions, objTriangles(cageObj));
+  const inside = cage.inside(mesh.positions);
+  const keep = [];
+  for (let i = 0; i < inside.length && keep.length < 3 * (limit ?? Infinity); i++) if (inside[i]) keep.push(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
+  const points = Float64Array.from(keep);
+  const pose = poseObj.positions;
+  const dia = diameter(cageObj.positions, 3);
+  const cpu = CageDeformer.create(cage, points, { precision: 'f64' });
+  const { DeformerPool } = await import('../../web/src/pool.ts');
+  const pools = [await DeformerPool.create(cage, points, { workers: 1 }), await DeformerPool.create(cage, points, { workers })];
+  const g = await GPUDeformer.create(cpu, { device: shared.device, adapterName: s.adapterName, cage });
+  const out = { adapter: s.adapterName, points: points.length / 3, cageVertices: cage.vertexCount, cageFaces: cage.faceCount, rowLength: g.rowLength, gpuBytes: g.bytes, rowBuffers: g.rowBuffers, uploadMs: g.uploadMs, workers: pools[1].workers, blends: [] };
+  try {
+    for (const blend of blends) {
+      const params = { blend };
+      const want = cpu.deformF64(pose, params);
+      const got = await g.deform(pose, params);
+      await g.timeFrame(pose, params);
+      const pass = [];
+      let timer = '';
+      for (let r = 0; r < rounds; r++) {
+        const t = await g.timeFrame(pose, params);
+        pass.push(t.gpuMs);
+        timer = t.timer;
+      }
+      const frame = [];
+      const buf = new Float32Array(got.length);
+      for (let r = 0; r < rounds; r++) {
+        const t0 = performance.now();
+        await g.deform(pose, params, buf);
+        frame.push(performance.now() - t0);
+      }
+      const cpuMs = [];
+      for (const pool of pools) {
+        await pool.deform(pose, params);
+        const ts = [];
+        for (let r = 0; r < rounds; r++) {
+          const t0 = performance.now();
+          await pool.deform(pose, params, buf);
+          ts.push(performance.now() - t0);
+        }
+        cpuMs.push(median(ts));
+      }
+      out.blends.push({ blend, gpuMs: median(pass), timer, frameMs: median(frame), cpu1Ms: cpuMs[0], cpuAllMs: cpuMs[1], maxDeviation: maxDiff(got, want) / dia });
+    }
+    return out;
+  } finally {
+    g.dispose();
+    for (const p of pools) p.dispose();
+    cpu.dispose();
+    cage.dispose();
+  }
+}
+
+/** The three.js adapter on the GPU: a whole model's geometry deformed by `deformGPU` (positions
+ * and normals read back) against the CPU f64 points and three's own vertex normals of them;
+ * two calls in a row: the first is replaced by the second. */
+export async function threeAdapter(name, seed) {
+  const THREE = await import('three');
+  const { CageMeshDeformer } = await import('../../web/src/three.ts');
+  const m = await model(name, 1);
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(Float32Array.from(m.points), 3));
+  geometry.setIndex(new THREE.BufferAttribute(Uint32Array.from(m.triangles), 1));
+  const target = new CageMeshDeformer(geometry);
+  const cpu = CageDeformer.create(m.cage, target.restPositions, { precision: 'f64' });
+  const g = await GPUDeformer.create(cpu, { device: shared.device, indices: geometry.index.array });
+  const random = rng(seed);
+  try {
+    const [first, skipped, second] = [randomPose(m, random), randomPose(m, random), randomPose(m, random)];
+    const drawn = await Promise.all([first, skipped, second].map((p) => target.deformGPU(g, p, { blend: 0.5 })));
+    const pos = target.geometry.getAttribute('position').array;
+    const want = cpu.deformF64(second, { blend: 0.5 });
+    const ref = new THREE.BufferGeometry();
+    ref.setAttribute('position', new THREE.Float32BufferAttribute(Float32Array.from(want), 3));
+    ref.setIndex(new THREE.BufferAttribute(Uint32Array.from(m.triangles), 1));
+    ref.computeVertexNormals();
+    const a = target.geometry.getAttribute('normal').array;
+    const b = ref.getAttribute('normal').array;
+    let angle = 0;
+    for (let i = 0; i < a.length; i += 3) angle = Math.max(angle, Math.acos(Math.min(1, a[i] * b[i] + a[i + 1] * b[i + 1] + a[i + 2] * b[i + 2])));
+    ref.dispose();
+    return { drawn, deviation: maxDiff(pos, want) / m.diameter, angle, version: target.geometry.getAttribute('position').version };
+  } finally {
+    g.dispose();
+    cpu.dispose();
+    target.dispose();
+  }
+}

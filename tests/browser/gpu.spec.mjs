@@ -111,6 +111,14 @@ test('gpu: the vertex normals of the deformed mesh are the area-weighted normals
   assert(r.unit < 1e-5, `a GPU normal is off unit length by ${r.unit}`);
 });
 
+test('gpu: the three.js adapter reads back positions and normals; a waiting frame is replaced by a newer one', async () => {
+  const r = await inPage((lib) => lib.threeAdapter('torus', 9));
+  assert(r.drawn.join() === 'true,false,true', `drawn: ${r.drawn.join(', ')}`);
+  assert(r.version >= 1, 'the position attribute was not marked for upload');
+  assert(r.deviation <= TOLERANCE, `geometry vs CPU f64: ${r.deviation.toExponential(2)} of the diameter`);
+  assert(r.angle < 1e-3, `GPU normals vs three's computeVertexNormals of the CPU points: ${r.angle} rad`);
+});
+
 test('gpu: createDeformer picks the GPU and says so', async () => {
   const r = await inPage((lib) => lib.auto('torus', 50, 2));
   assert(r.backend === 'gpu', `backend ${r.backend} (${r.reason})`);

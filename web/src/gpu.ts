@@ -20,7 +20,7 @@
 import { RawCoordinates, gpuFrame, type RawGpuFrame } from '../pkg/somigliana_core.js';
 import { Cage } from './cage.js';
 import { BULGING_CODE, METHOD_CODE, type Method } from './codes.generated.js';
-import { CageDeformer, DEFAULT_PARAMS, type DeformParams } from './deformer.js';
+import { CageDeformer, DEFAULT_PARAMS, type DeformParams, type PrecomputeOptions } from './deformer.js';
 import { SomiglianaError, guard } from './errors.js';
 import { DeformerPool, type PoolOptions } from './pool.js';
 import { BLOCK, CHUNK_BYTES, FRAME_BYTES, NORMALS_SHADER, deformShader } from './gpu-shaders.js';
@@ -536,6 +536,10 @@ function blockRows(rows: ArrayLike<number>, n: number, first: number, count: num
   }
 }
 
+function precomputeOptions(o: AutoDeformerOptions): PrecomputeOptions {
+  return { method: o.method, precision: o.precision, memoryLimit: o.memoryLimit, onProgress: o.onProgress, signal: o.signal, chunk: o.chunk };
+}
+
 /** Options of `createDeformer`. */
 export interface AutoDeformerOptions extends PoolOptions {
   /** `false` uses the CPU whatever is available. @default true */
@@ -577,7 +581,13 @@ export async function createDeformer(cage: Cage, points: ArrayLike<number>, opti
       }
     }
     if (!why) {
-      const cpu = await CageDeformer.compute(cage, points, { method: options.method, precision: options.precision, memoryLimit: options.memoryLimit, onProgress: options.onProgress, signal: options.signal, chunk: options.chunk });
+      let cpu: CageDeformer;
+      try {
+        cpu = await CageDeformer.compute(cage, points, precomputeOptions(options));
+      } catch (e) {
+        device?.device.destroy();
+        throw e;
+      }
       try {
         const g = await GPUDeformer.create(cpu, { ...options.gpuOptions, ...(device ?? {}), destroyDevice: device !== null || options.gpuOptions?.destroyDevice, cage });
         return {
@@ -597,7 +607,7 @@ export async function createDeformer(cage: Cage, points: ArrayLike<number>, opti
     }
   }
   if (cage.dim === 2) {
-    const d = await CageDeformer.compute(cage, points, { method: options.method, precision: options.precision, memoryLimit: options.memoryLimit, onProgress: options.onProgress, signal: options.signal, chunk: options.chunk });
+    const d = await CageDeformer.compute(cage, points, precomputeOptions(options));
     return {
       backend: 'cpu',
       reason: `CPU, this thread: ${why}`,

@@ -24,6 +24,7 @@ import {
 } from 'three';
 import { mergeVertices } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import type { CageDeformer, DeformParams } from './deformer.js';
+import type { GPUDeformer } from './gpu.js';
 import type { CageArrays } from './pool.js';
 import { SomiglianaError } from './errors.js';
 
@@ -85,6 +86,57 @@ export class CageMeshDeformer {
     const out = attr.array instanceof Float32Array ? attr.array : new Float32Array(attr.count * 3);
     deformer.deform(deformedCage, params, out);
     this.apply(out);
+  }
+
+  /**
+   * Deforms on the GPU (`somigliana/gpu`, a `GPUDeformer` of `restPositions`): reads back only
+   * the positions each frame, asynchronously, never the coordinates, and the normals too when
+   * the GPU deformer was created with this geometry's index as `indices` (else they are
+   * computed here). A call while a frame is in flight replaces any waiting one (the latest pose
+   * wins); resolves `true` when this call's pose was drawn, `false` when a later one replaced it.
+   */
+  deformGPU(gpu: GPUDeformer, deformedCage: ArrayLike<number>, params: DeformParams = {}): Promise<boolean> {
+    const next = { cage: Float64Array.from(deformedCage), params: { ...params }, done: (_: boolean) => {}, fail: (_: unknown) => {} };
+    const p = new Promise<boolean>((resolve, reject) => {
+      next.done = resolve;
+      next.fail = reject;
+    });
+    this.gpuWaiting?.done(false);
+    this.gpuWaiting = next;
+    if (!this.gpuBusy) void this.gpuLoop(gpu);
+    return p;
+  }
+
+  private gpuBusy = false;
+  private gpuWaiting: { cage: Float64Array; params: DeformParams; done: (drawn: boolean) => void; fail: (e: unknown) => void } | null = null;
+
+  private async gpuLoop(gpu: GPUDeformer): Promise<void> {
+    this.gpuBusy = true;
+    try {
+      while (this.gpuWaiting) {
+        const job = this.gpuWaiting;
+        this.gpuWaiting = null;
+        try {
+          const pos = this.geometry.getAttribute('position') as BufferAttribute;
+          await gpu.deform(job.cage, job.params, pos.array as Float32Array);
+          pos.needsUpdate = true;
+          const nrm = this.geometry.getAttribute('normal') as BufferAttribute | undefined;
+          if (gpu.normals && nrm && nrm.array instanceof Float32Array && nrm.array.length === pos.array.length) {
+            await gpu.readNormals(nrm.array);
+            nrm.needsUpdate = true;
+          } else if (this.computeNormals) {
+            this.geometry.computeVertexNormals();
+          }
+          this.geometry.computeBoundingSphere();
+          this.geometry.computeBoundingBox();
+          job.done(true);
+        } catch (e) {
+          job.fail(e);
+        }
+      }
+    } finally {
+      this.gpuBusy = false;
+    }
   }
 
   /** Puts the rest positions back. */

@@ -1,0 +1,113 @@
+#!/usr/bin/env node
+// The GPU section of `npm run bench:browser` (scripts/bench-browser.mjs imports this module and
+// calls benchBrowser(ctx), the interface documented at the top of that script); also runs alone:
+//
+//   node scripts/bench-browser-gpu.mjs [--json] [--quick]
+//
+// For each case (the horse at ../shared/data/horse when present, and the project's largest
+// model, public/models/star) at blend 0 and 0.5, in headless Chromium with WebGPU
+// (--enable-unsafe-webgpu: its own browser, since the main script's has no WebGPU): the GPU
+// pass (timestamp queries where the adapter has them, else submit to done), a whole GPU frame
+// with the read-back of the positions, the upload of the rows, the CPU DeformerPool with 1 and
+// with every worker, and maxDeviation, the largest |GPU − CPU f64| relative to the cage
+// diameter. The in-page work is `bench` of tests/browser/gpu.page.mjs. Targets (for a real
+// GPU; a software adapter only proves the path): the horse at blend 0.5 in ≤ 2 ms per frame.
+import { readFileSync } from 'node:fs';
+import { availableParallelism } from 'node:os';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { CHROMIUM_ARGS } from '../tests/browser/chromium.mjs';
+import { ensureBrowser } from '../tests/browser/find-browser.mjs';
+
+const TARGETS = { horseBlend05Ms: ['<=', 2], maxDeviation: ['<=', 1e-5] };
+
+/** The section: `ctx` as scripts/bench-browser.mjs documents it. */
+export async function benchBrowser(ctx) {
+  const { root, quick, say, baseUrl, cases } = ctx;
+  const target = ctx.target ?? ((v, op, goal) => ((op === '<=' ? v <= goal : v >= goal) ? 'ok' : 'MISSED'));
+  const browser = await chromium.launch({ executablePath: ensureBrowser(), args: [...CHROMIUM_ARGS, '--enable-unsafe-webgpu'], headless: true });
+  try {
+    const context = await browser.newContext();
+    await context.route('**/bench-data/**', (route) => {
+      const m = /\/bench-data\/([a-z0-9-]+)\/(mesh|cage|pose)\.obj$/.exec(new URL(route.request().url()).pathname);
+      const c = m && cases.find((x) => x.id === m[1]);
+      if (!c) return route.fulfill({ status: 404, body: 'no such case file' });
+      return route.fulfill({ status: 200, contentType: 'text/plain', body: readFileSync(c.files[m[2]], 'utf8') });
+    });
+    const page = await context.newPage();
+    await page.goto(new URL('models/MODELS.md', baseUrl).href);
+    const hasGpu = await page.evaluate(async () => !!navigator.gpu && !!(await navigator.gpu.requestAdapter()));
+    if (!hasGpu) {
+      say('\ngpu: no WebGPU adapter in this Chromium: the section is skipped');
+      return { summary: { adapter: null, skipped: 'no WebGPU adapter' } };
+    }
+    const module = `/@fs${root}/tests/browser/gpu.page.mjs`;
+    const out = {};
+    let adapter = '';
+    say('\nGPU deformation (WebGPU)      points  blend   GPU pass ms  GPU frame ms  upload ms  CPU 1 ms  CPU all ms  maxDeviation');
+    for (const c of cases) {
+      const spec = { meshUrl: c.urls.mesh, cageUrl: c.urls.cage, poseUrl: c.urls.pose, blends: [0, 0.5], rounds: quick ? 3 : 10, limit: quick ? 4000 : undefined, workers: availableParallelism() };
+      const r = await page.evaluate(
+        async ([url, s]) => {
+          const lib = await import(url);
+          return lib.bench(s);
+        },
+        [module, spec],
+      );
+      adapter = r.adapter;
+      out[c.id] = { adapter: r.adapter, points: r.points, rowLength: r.rowLength, gpuBytes: r.gpuBytes, rowBuffers: r.rowBuffers, uploadMs: r.uploadMs, workers: r.workers, blends: r.blends };
+      for (const b of r.blends) {
+        const t = c.id === 'horse' && b.blend === 0.5 ? `  (target ≤ ${TARGETS.horseBlend05Ms[1]} ms: ${target(b.gpuMs, ...TARGETS.horseBlend05Ms)})` : '';
+        say(
+          `${c.id.padEnd(28)} ${String(r.points).padStart(7)}  ${b.blend.toFixed(1).padStart(5)}  ${b.gpuMs.toFixed(2).padStart(12)}  ${b.frameMs.toFixed(2).padStart(12)}  ${r.uploadMs.toFixed(0).padStart(9)}  ${b.cpu1Ms.toFixed(2).padStart(8)}  ${b.cpuAllMs.toFixed(2).padStart(10)}  ${b.maxDeviation.toExponential(2).padStart(12)} (≤ 1e-5: ${target(b.maxDeviation, ...TARGETS.maxDeviation)})${t}`,
+        );
+      }
+    }
+    say(`adapter: ${adapter}; GPU pass timed by ${Object.values(out)[0]?.blends[0]?.timer ?? '?'}; a 1 000 000-point frame (target ≤ 10 ms at blend 0) is not measured here (its rows take 3.4 GB at the horse's row length)`);
+    // The JSON's flat per-case fields (the issue's names), one entry per blend.
+    const cases2 = Object.fromEntries(Object.entries(out).map(([id, v]) => [id, { ...v, cases: v.blends.map((b) => ({ name: `${id} blend ${b.blend}`, points: v.points, blend: b.blend, cpu1Ms: b.cpu1Ms, cpuAllMs: b.cpuAllMs, workers: v.workers, gpuMs: b.gpuMs, uploadMs: v.uploadMs, maxDeviation: b.maxDeviation })) }]));
+    return { cases: cases2, summary: { adapter, targets: TARGETS, cases: Object.values(cases2).flatMap((v) => v.cases) } };
+  } finally {
+    await browser.close();
+  }
+}
+
+// ---------------------------------------------------------------- standalone
+if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
+  const { spawn } = await import('node:child_process');
+  const { existsSync } = await import('node:fs');
+  const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+  const json = process.argv.includes('--json');
+  const quick = process.argv.includes('--quick');
+  const say = (s) => !json && process.stdout.write(`${s}\n`);
+  const cases = [];
+  const horse = join(root, '..', 'shared', 'data', 'horse');
+  if (existsSync(join(horse, 'horse.obj'))) {
+    cases.push({ id: 'horse', files: { mesh: join(horse, 'horse.obj'), cage: join(horse, 'bounding_meshb.obj'), pose: join(horse, 'deformed_bounding_mesh1b.obj') } });
+  } else say('(../shared/data/horse not found: the horse case is skipped)');
+  const models = join(root, 'public', 'models');
+  cases.push({ id: 'star', files: { mesh: join(models, 'star.obj'), cage: join(models, 'star.cage.obj'), pose: join(models, 'star.pose-bend.obj') } });
+  for (const c of cases) c.urls = { mesh: `/bench-data/${c.id}/mesh.obj`, cage: `/bench-data/${c.id}/cage.obj`, pose: `/bench-data/${c.id}/pose.obj` };
+  const args = ['--config', 'tests/browser/vite.config.mjs', '--port', '0', '--strictPort', '--host', '127.0.0.1'];
+  const vite = spawn(join(root, 'node_modules', '.bin', 'vite'), args, { cwd: root, env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' }, stdio: ['ignore', 'pipe', 'pipe'] });
+  const stop = () => vite.kill('SIGTERM');
+  process.on('exit', stop);
+  const baseUrl = await new Promise((resolve, reject) => {
+    let text = '';
+    const look = (chunk) => {
+      text += chunk;
+      const m = /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/.exec(text);
+      if (m) resolve(m[1]);
+    };
+    vite.stdout.on('data', look);
+    vite.stderr.on('data', look);
+    vite.on('exit', (code) => reject(new Error(`vite exited (${code}):\n${text}`)));
+  });
+  try {
+    const r = await benchBrowser({ root, quick, json, say, baseUrl, cases });
+    if (json) process.stdout.write(`${JSON.stringify({ adapter: r.summary.adapter, cases: r.summary.cases ?? [], targets: TARGETS }, null, 2)}\n`);
+  } finally {
+    stop();
+  }
+}
