@@ -22,6 +22,7 @@ const FLAGS = {
   '--nu': 'nu',
   '--blend': 'blend',
   '--bulging': 'bulging',
+  '--rotations': 'rotations',
   '--sigma': 'sigma',
   '--precision': 'precision',
   '--memory-limit': 'memoryLimit',
@@ -38,7 +39,7 @@ const CHUNK_LINES = 1 << 18;
 
 /** The options of `deform` from its arguments (after the command name). */
 export function parseDeform(argv) {
-  const o = { method: 'somigliana', nu: '0.3', blend: '0', bulging: 'swept-volume', sigma: '0', precision: 'f64', deformed: [] };
+  const o = { method: 'somigliana', nu: '0.3', blend: '0', bulging: 'swept-volume', rotations: 'vertex', sigma: '0', precision: 'f64', deformed: [] };
   const seen = new Set();
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
@@ -75,6 +76,7 @@ export function parseDeform(argv) {
   if (!['none', 'solid-angle', 'swept-volume'].includes(o.bulging)) {
     throw new UsageError(`--bulging must be none, solid-angle or swept-volume, got '${o.bulging}'`);
   }
+  if (!['vertex', 'point'].includes(o.rotations)) throw new UsageError(`--rotations must be vertex or point, got '${o.rotations}'`);
   if (!['f32', 'f64'].includes(o.precision)) throw new UsageError(`--precision must be f32 or f64, got '${o.precision}'`);
   o.threads = o.threads === undefined ? availableParallelism() : whole('--threads', o.threads, 1);
   if (o.threads > 256) throw new UsageError(`--threads must be at most 256, got '${o.threads}'`);
@@ -161,7 +163,7 @@ export async function runDeform(o, lib, libUrl, codes) {
   const cage = libraryCage(lib, c, o.cage);
   try {
     for (const w of cage.warnings) process.stderr.write(`somigliana: warning: ${o.cage}: ${w}\n`);
-    const params = { nu: o.nu, blend: o.blend, bulging: o.bulging, sigma: o.sigma };
+    const params = { nu: o.nu, blend: o.blend, bulging: o.bulging, sigma: o.sigma, rotations: o.rotations };
 
     // Chunk size and thread count within the memory limit (coordinates held at once).
     const limit = o.memoryLimit ?? 3.5e9;

@@ -12,9 +12,9 @@ import { parseAnimate, runAnimate } from './cli-animate.js';
 
 const USAGE = `usage: somigliana deform --mesh M.obj --cage C.obj --deformed-cage D.obj [D2.obj …] --out OUT
          [--method somigliana|green|mvc] [--nu 0.3] [--blend 0]
-         [--bulging none|solid-angle|swept-volume] [--sigma 0] [--precision f64|f32]
-         [--threads N] [--chunk POINTS] [--memory-limit BYTES] [--range START:END]
-         [--quiet | --progress] [--json]
+         [--bulging none|solid-angle|swept-volume] [--sigma 0] [--rotations vertex|point]
+         [--precision f64|f32] [--threads N] [--chunk POINTS] [--memory-limit BYTES]
+         [--range START:END] [--quiet | --progress] [--json]
        somigliana join --mesh M.obj --out OUT.obj SHARD.obj [SHARD.obj …]
        somigliana cage --mesh M.obj --out C.obj [--faces 200] [--offset 0] [--progress] [--json]
        somigliana animate --mesh M.obj --cage C.obj --keys keys.json --out anim.glb|FOLDER/
@@ -23,7 +23,8 @@ const USAGE = `usage: somigliana deform --mesh M.obj --cage C.obj --deformed-cag
 deform moves the mesh's vertices by the move of the cage from C.obj to each deformed cage and
 writes OUT (same vertex order; every other line unchanged). A 2D cage is an OBJ with z = 0 given
 as one polygon face or one closed 'l' polyline; the dimension is detected from z. Defaults:
-method somigliana, nu 0.3, blend 0, bulging swept-volume, sigma 0, precision f64.
+method somigliana, nu 0.3, blend 0, bulging swept-volume, sigma 0, rotations vertex (point: one
+rotation per point, which keeps strong bends inside the cage), precision f64.
   Several deformed cages (the flag repeated, or several files after it) share one precompute;
   --out then names a folder (existing, or ending in '/': FOLDER/<pose name>.obj) or a pattern
   with {name} (the pose file's name without extension) or %d / %04d (its 0-based position),

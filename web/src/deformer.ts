@@ -1,10 +1,10 @@
 import { RawCoordinates, RawFrame, RawPrecompute, coordinatesFormat, coordinatesFromBytes } from '../pkg/somigliana_core.js';
 import { Cage } from './cage.js';
-import { BULGING_CODE, METHOD_CODE, type Bulging, type Method } from './codes.generated.js';
+import { BULGING_CODE, METHOD_CODE, ROTATIONS_CODE, type Bulging, type Method, type Rotations } from './codes.generated.js';
 import { SomiglianaError, guard } from './errors.js';
 
 // The method and bulging names are generated with their codes from the Rust definitions.
-export type { Bulging, Method } from './codes.generated.js';
+export type { Bulging, Method, Rotations } from './codes.generated.js';
 
 /** Somigliana parameters; Green and MVC ignore them. */
 export interface DeformParams {
@@ -16,6 +16,13 @@ export interface DeformParams {
   bulging?: Bulging;
   /** Bulging strength σ ≥ 0 (0 = none whatever the mode). @default 0 */
   sigma?: number;
+  /**
+   * Where the blended rotations act: `'vertex'`, the paper's scheme (each vertex term in its
+   * vertex's rotation), or `'point'`, one rotation per point averaged from the vertex
+   * rotations, which keeps strong bends inside the cage (docs/math.md#point-rotations).
+   * No effect at blend 0. @default 'vertex'
+   */
+  rotations?: Rotations;
 }
 
 /** The defaults of docs/math.md#deformation-pipeline (the plain global variant). */
@@ -24,6 +31,7 @@ export const DEFAULT_PARAMS: Readonly<Required<DeformParams>> = Object.freeze({
   blend: 0,
   bulging: 'swept-volume',
   sigma: 0,
+  rotations: 'vertex',
 });
 
 /** Options of a precompute. */
@@ -44,10 +52,37 @@ export interface PrecomputeOptions {
   chunk?: number;
 }
 
+/**
+ * Lets the event loop run (input, rendering, messages) between two chunks of a precompute.
+ * Not `setTimeout(0)`: browsers clamp nested timeouts to 4 ms (Chromium, in pages and workers
+ * alike), which between chunks of a few milliseconds leaves the core idle half of the time.
+ * A message to oneself is a task without that delay; Node has `setImmediate`.
+ */
+function yieldTask(): Promise<void> {
+  const g = globalThis as { setImmediate?: (f: () => void) => void };
+  if (typeof g.setImmediate === 'function') return new Promise((r) => g.setImmediate!(r));
+  if (typeof MessageChannel !== 'function') return new Promise((r) => setTimeout(r, 0));
+  yieldChannel ??= new MessageChannel();
+  const ch = yieldChannel;
+  return new Promise((r) => {
+    yieldQueue.push(r);
+    ch.port1.onmessage = () => yieldQueue.shift()?.();
+    ch.port2.postMessage(0);
+  });
+}
+let yieldChannel: MessageChannel | undefined;
+const yieldQueue: (() => void)[] = [];
+
 function methodCode(m: Method | undefined, component: string): number {
   const name = m ?? 'somigliana';
   const code = Object.hasOwn(METHOD_CODE, name) ? METHOD_CODE[name] : undefined;
   if (code === undefined) throw new SomiglianaError('bad-argument', `${component}: unknown method '${m}'; expected somigliana, green or mvc`);
+  return code;
+}
+
+function rotationsCode(r: Rotations, component: string): number {
+  const code = Object.hasOwn(ROTATIONS_CODE, r) ? ROTATIONS_CODE[r] : undefined;
+  if (code === undefined) throw new SomiglianaError('bad-argument', `${component}: unknown rotations mode '${r}'; expected vertex or point`);
   return code;
 }
 
@@ -162,7 +197,7 @@ export class CageDeformer {
         const left = guard(C, () => job.step(chunk));
         options.onProgress?.(job.done, job.total);
         if (left === 0) break;
-        await new Promise((r) => setTimeout(r, 0));
+        await yieldTask();
       }
       return new (ctor(this))(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
     } finally {
@@ -240,7 +275,8 @@ export class CageDeformer {
     const raw = this.live(C);
     const p = { ...DEFAULT_PARAMS, ...params };
     const b = bulgingCode(p.bulging, C);
-    return new DeformFrame(guard(C, () => raw.frame(Float64Array.from(deformedCage), p.nu, p.blend, b, p.sigma)));
+    const r = rotationsCode(p.rotations, C);
+    return new DeformFrame(guard(C, () => raw.frame(Float64Array.from(deformedCage), p.nu, p.blend, b, p.sigma, r)));
   }
 
   /** Deformed points (flat, `dim` per point) for a deformed cage, written into `out` if given. */

@@ -15,7 +15,7 @@ export { init, initSync, wasmUrl, compileWasm } from './wasm.js';
 export { SomiglianaError, CageError } from './errors.js';
 export { Cage } from './cage.js';
 export { CageDeformer, DeformFrame, DEFAULT_PARAMS } from './deformer.js';
-export type { Method, Bulging, DeformParams, PrecomputeOptions } from './deformer.js';
+export type { Method, Bulging, Rotations, DeformParams, PrecomputeOptions } from './deformer.js';
 export { pose2D, type Pose2D } from './pose2.js';
 export { CageAnimation, INTERPOLATIONS, fitSimilarity, applySimilarity, frameTimes } from './animate.js';
 export type { Interpolation, CageKey, Similarity, CageAnimationOptions } from './animate.js';

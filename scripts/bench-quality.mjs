@@ -1,0 +1,137 @@
+#!/usr/bin/env node
+// `npm run bench:quality [-- --json]`: how well each method and rotation mode keeps a bent or
+// twisted bar in shape (docs/math.md#point-rotations). Cases with a known ideal map (the 2D bar
+// bent along an arc, the 2D and 3D bar twisted) report the mean and largest distance of the
+// deformed interior sample points from the ideal, relative to the bar's length; every case
+// reports the fraction of sample points outside the deformed cage and the relative change of
+// the area (volume) the samples cover. The project's 3D bar and its bend pose (public/models)
+// have no ideal map. Somigliana runs with both rotation modes at β = 0, 0.5 and 1 (ν 0.3, no
+// bulging), beside Green and MVC. `--json` prints one JSON object with a `cases` list.
+import { readFileSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import * as Q from './quality-cases.mjs';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const json = process.argv.includes('--json');
+const say = (s) => !json && process.stdout.write(`${s}\n`);
+const lib = await import(join(root, 'dist', 'src', 'index.js'));
+await lib.init();
+
+const BETAS = [0, 0.5, 1];
+const RUNS = [
+  ...['vertex', 'point'].flatMap((mode) => BETAS.map((blend) => ({ method: 'somigliana', mode, blend }))),
+  { method: 'green', mode: null, blend: null },
+  { method: 'mvc', mode: null, blend: null },
+];
+
+/**
+ * One case: `cage` (rest positions flat), `faces` (3D), the deformed cage, the sample points
+ * (flat), `ideal` (flat, or null), `measure(points)` the area/volume the samples cover.
+ */
+function runCase(c) {
+  const dim = c.dim;
+  const cage = dim === 2 ? lib.Cage.polygon(c.cage) : lib.Cage.mesh(c.cage, c.faces);
+  const deformed = dim === 2 ? lib.Cage.polygon(c.deformed) : lib.Cage.mesh(c.deformed, c.faces);
+  const n = c.points.length / dim;
+  const inside = cage.inside(c.points);
+  if (inside.some((x) => !x)) throw new Error(`${c.name}: a sample point is outside the rest cage`);
+  const rest = c.measure(c.points);
+  const rows = [];
+  const row = (name, mode, blend, out) => {
+    let mean = null;
+    let max = null;
+    if (c.ideal) {
+      let s = 0;
+      let m = 0;
+      for (let i = 0; i < n; i++) {
+        let d2 = 0;
+        for (let k = 0; k < dim; k++) d2 += (out[dim * i + k] - c.ideal[dim * i + k]) ** 2;
+        const d = Math.sqrt(d2) / c.length;
+        s += d;
+        m = Math.max(m, d);
+      }
+      mean = s / n;
+      max = m;
+    }
+    const ins = deformed.inside(out);
+    const outside = ins.reduce((a, x) => a + (x ? 0 : 1), 0) / n;
+    rows.push({ case: c.name, method: name, mode, beta: blend, meanDist: mean, maxDist: max, outsideFraction: outside, volumeChange: c.measure(out) / rest - 1 });
+  };
+  if (c.ideal) row('ideal', null, null, c.ideal);
+  const deformers = {};
+  for (const r of RUNS) {
+    deformers[r.method] ??= lib.CageDeformer.create(cage, c.points, { method: r.method, precision: 'f64' });
+    const params = r.method === 'somigliana' ? { blend: r.blend, rotations: r.mode, bulging: 'none' } : {};
+    row(r.method, r.mode, r.blend, deformers[r.method].deformF64(c.deformed, params));
+  }
+  for (const d of Object.values(deformers)) d.dispose();
+  cage.dispose();
+  deformed.dispose();
+  return rows;
+}
+
+const flat = (pts) => Float64Array.from(pts.flat());
+const cases = [];
+
+// 2D bar (4:1, 16 × 4 boundary segments), 40 × 10 cell-centre samples.
+{
+  const poly = Q.barPolygon();
+  const lat = Q.lattice2(40, 10);
+  const measure = (p) => Q.latticeArea(p, lat.nx, lat.ny);
+  for (const [name, map] of [['2D bar, 90° arc bend', Q.arcBend(Math.PI / 2)], ['2D bar, 60° twist', Q.twist2(Math.PI / 3)]]) {
+    cases.push({ name, dim: 2, length: Q.BAR2.length, cage: flat(poly), deformed: flat(poly.map(map)), points: flat(lat.pts), ideal: flat(lat.pts.map(map)), measure });
+  }
+}
+
+// 3D box bar (4 × 1 × 1, cage cells 8 × 2 × 2), 24 × 6 × 6 cell-centre samples, twisted by 90°.
+{
+  const box = Q.boxCage();
+  const lat = Q.lattice3(24, 6, 6);
+  const map = Q.twist3(Math.PI / 2);
+  const measure = (p) => Q.latticeVolume(p, lat.nx, lat.ny, lat.nz);
+  cases.push({ name: '3D bar, 90° twist', dim: 3, length: Q.BAR3.length, cage: flat(box.verts), faces: Uint32Array.from(box.faces.flat()), deformed: flat(box.verts.map(map)), points: flat(lat.pts), ideal: flat(lat.pts.map(map)), measure });
+}
+
+// The project's bar model and its bend pose: the mesh's vertices, no ideal map.
+{
+  const read = (f) => lib.parseObj(readFileSync(join(root, 'public', 'models', f), 'utf8'), f);
+  const mesh = read('bar.obj');
+  const cageObj = read('bar.cage.obj');
+  const pose = read('bar.pose-bend.obj');
+  const faces = lib.objTriangles(mesh);
+  const xs = mesh.positions.filter((_, i) => i % 3 === 0);
+  const length = Math.max(...xs) - Math.min(...xs);
+  cases.push({ name: '3D bar model, bend pose', dim: 3, length, cage: Float64Array.from(cageObj.positions), faces: lib.objTriangles(cageObj), deformed: Float64Array.from(pose.positions), points: Float64Array.from(mesh.positions), ideal: null, measure: (p) => Q.meshVolume(p, faces) });
+}
+
+const rows = cases.flatMap(runCase);
+
+// Targets (issue #19): with point rotations at β = 1 no sample point leaves the cage, the mean
+// distance from the ideal is no larger than at β = 0, and the volume change is no larger in
+// magnitude than the paper's scheme's at the same β.
+const pick = (c, mode, beta) => rows.find((r) => r.case === c && r.method === 'somigliana' && r.mode === mode && r.beta === beta);
+const targets = [];
+for (const c of cases) {
+  const p1 = pick(c.name, 'point', 1);
+  const p0 = pick(c.name, 'point', 0);
+  const v1 = pick(c.name, 'vertex', 1);
+  targets.push({ case: c.name, target: 'point β=1: no point outside the cage', value: p1.outsideFraction, met: p1.outsideFraction === 0 });
+  if (c.ideal) targets.push({ case: c.name, target: 'point β=1: mean distance ≤ β=0', value: [p1.meanDist, p0.meanDist], met: p1.meanDist <= p0.meanDist });
+  targets.push({ case: c.name, target: 'point β=1: |volume change| ≤ vertex β=1', value: [p1.volumeChange, v1.volumeChange], met: Math.abs(p1.volumeChange) <= Math.abs(v1.volumeChange) });
+}
+
+if (json) {
+  process.stdout.write(`${JSON.stringify({ cases: rows.map((r) => ({ name: r.case, method: r.method, mode: r.mode, beta: r.beta, meanDist: r.meanDist, maxDist: r.maxDist, outsideFraction: r.outsideFraction, volumeChange: r.volumeChange })), targets })}\n`);
+} else {
+  const f = (x, d = 4) => (x === null ? '—' : x.toFixed(d));
+  for (const c of cases) {
+    say(`\n${c.name} (${c.points.length / c.dim} samples)`);
+    say('method      mode     β      mean dist   max dist   outside   volume change');
+    for (const r of rows.filter((r) => r.case === c.name)) {
+      say(`${r.method.padEnd(11)} ${(r.mode ?? '').padEnd(7)} ${(r.beta === null ? '' : String(r.beta)).padEnd(5)} ${f(r.meanDist).padStart(10)} ${f(r.maxDist).padStart(10)} ${(100 * r.outsideFraction).toFixed(1).padStart(8)}% ${(100 * r.volumeChange).toFixed(2).padStart(12)}%`);
+    }
+  }
+  say('\ntargets');
+  for (const t of targets) say(`  ${t.met ? 'met   ' : 'missed'} ${t.case}: ${t.target} (${[t.value].flat().map((x) => x.toPrecision(3)).join(' vs ')})`);
+}
