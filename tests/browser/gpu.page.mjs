@@ -416,3 +416,37 @@ export async function threeAdapter(name, seed) {
     target.dispose();
   }
 }
+
+/** The GPU deformer of shards: three CageDeformers over ranges that do not end on blocks of 64,
+ * and a DeformerPool's shards read back (`fromPool`), each against the CPU f64 result. */
+export async function shards(name, stride, seed) {
+  const m = await model(name, stride);
+  const n = m.points.length / 3;
+  const cuts = [0, 37, Math.floor(n / 2) + 5, n];
+  const parts = cuts.slice(1).map((end, k) => CageDeformer.create(m.cage, m.points, { range: [cuts[k], end] }));
+  const cpu = CageDeformer.create(m.cage, m.points, { precision: 'f64' });
+  const { DeformerPool } = await import('../../web/src/pool.ts');
+  const pool = await DeformerPool.create(m.cage, m.points, { workers: 2 });
+  const a = await GPUDeformer.create(parts, { device: shared.device, cage: m.cage });
+  const b = await GPUDeformer.fromPool(pool, m.cage, { device: shared.device });
+  let refusal = null;
+  try {
+    await GPUDeformer.create([parts[0], parts[2]], { device: shared.device });
+  } catch (e) {
+    refusal = { code: e.code, message: e.message };
+  }
+  try {
+    const pose = randomPose(m, rng(seed));
+    const params = { blend: 0.5, bulging: 'solid-angle', sigma: 0.5 };
+    const want = cpu.deformF64(pose, params);
+    const ga = await a.deform(pose, params);
+    const gb = await b.deform(pose, params);
+    return { count: [a.count, b.count, n], buffers: [a.rowBuffers, b.rowBuffers], deviation: [maxDiff(ga, want) / m.diameter, maxDiff(gb, want) / m.diameter], refusal };
+  } finally {
+    a.dispose();
+    b.dispose();
+    pool.dispose();
+    cpu.dispose();
+    for (const p of parts) p.dispose();
+  }
+}

@@ -104,6 +104,14 @@ test('gpu: rows split across storage buffers give the same points; a limit below
   assert(r.refusal.message.includes(String(r.block)) && r.refusal.message.includes(String(r.block - 4)), `the refusal does not name the bytes and the limit: ${r.refusal.message}`);
 });
 
+test('gpu: shards (uneven ranges, and a DeformerPool read back) deform as one deformer; a gap between shards is refused', async () => {
+  const r = await inPage((lib) => lib.shards('blob', 15, 4));
+  assert(r.count[0] === r.count[2] && r.count[1] === r.count[2], `counts ${r.count.join(', ')}`);
+  assert(r.buffers[0] === 3 && r.buffers[1] === 2, `row buffers ${r.buffers.join(', ')}`);
+  r.deviation.forEach((d, i) => assert(d <= TOLERANCE, `${['ranges', 'pool'][i]}: ${d.toExponential(2)} of the diameter`));
+  assert(r.refusal?.code === 'bad-argument' && /shard 1/.test(r.refusal.message), `gap: ${JSON.stringify(r.refusal)}`);
+});
+
 test('gpu: the vertex normals of the deformed mesh are the area-weighted normals of its positions', async () => {
   const r = await inPage((lib) => lib.normals('bar', 3));
   assert(r.vertices === 8010, `${r.vertices} vertices`);

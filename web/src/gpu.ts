@@ -75,6 +75,15 @@ export interface GPUFrameTime {
   timer: 'timestamp-query' | 'submit-to-done';
 }
 
+/** A contiguous range of the points and where its rows come from. */
+interface Part {
+  /** Index of the first point. */
+  first: number;
+  count: number;
+  /** A shard's wasm coordinates, or rows in logical order (point `first` at 0). */
+  rows: RawCoordinates | ArrayLike<number>;
+}
+
 interface Chunk {
   rows: GPUBuffer;
   uniform: GPUBuffer;
@@ -165,21 +174,22 @@ export class GPUDeformer {
   private normalsBind: GPUBindGroup | null = null;
   private querySet: GPUQuerySet | null = null;
   private disposed = false;
+  private readonly perChunk: number;
 
-  private constructor(device: GPUDevice, name: string, ownsDevice: boolean, source: Source, method: Method, dim: 2 | 3, count: number, rowLength: number, maxBytes: number) {
+  private constructor(device: GPUDevice, name: string, ownsDevice: boolean, source: Source, method: Method, dim: 2 | 3, parts: Part[], rowLength: number, maxBytes: number) {
     this.device = device;
     this.adapterName = name;
     this.ownsDevice = ownsDevice;
     this.source = source;
     this.method = method;
     this.dim = dim;
-    this.count = count;
+    this.count = parts.reduce((n, p) => n + p.count, 0);
     this.rowLength = rowLength;
     const blockBytes = BLOCK * rowLength * 4;
-    const blocks = Math.ceil(count / BLOCK);
-    this.bytes = blocks * blockBytes;
-    const perChunk = Math.min(Math.floor(maxBytes / blockBytes), device.limits.maxComputeWorkgroupsPerDimension);
-    this.rowBuffers = Math.ceil(blocks / perChunk);
+    this.perChunk = Math.min(Math.floor(maxBytes / blockBytes), device.limits.maxComputeWorkgroupsPerDimension);
+    const blocks = parts.map((p) => Math.ceil(p.count / BLOCK));
+    this.bytes = blocks.reduce((n, b) => n + b * blockBytes, 0);
+    this.rowBuffers = blocks.reduce((n, b) => n + Math.ceil(b / this.perChunk), 0);
     this.uploadMs = 0;
   }
 
@@ -201,31 +211,46 @@ export class GPUDeformer {
   }
 
   /**
-   * Uploads the stored coordinates of `source` (a `CageDeformer`, or rows with their cage) to
-   * the GPU. Rejects with a `SomiglianaError`: `gpu-unavailable` (no WebGPU or adapter),
+   * Uploads the stored coordinates of `source` to the GPU: a `CageDeformer`, its shards in
+   * point order (e.g. `CageDeformer.fromBytes` of each buffer of `DeformerPool.toBytes()`, as
+   * `fromPool` does), or rows with their cage. Rejects with a `SomiglianaError`: `gpu-unavailable` (no WebGPU or adapter),
    * `gpu-memory` (naming the bytes and the limit that refuses them), `bad-argument`.
    */
-  static async create(source: CageDeformer | GPURows, options: GPUDeformerOptions = {}): Promise<GPUDeformer> {
+  static async create(source: CageDeformer | readonly CageDeformer[] | GPURows, options: GPUDeformerOptions = {}): Promise<GPUDeformer> {
     const C = 'GPUDeformer.create';
     let src: Source;
     let method: Method;
     let dim: 2 | 3;
     let count: number;
     let rowLength: number;
-    if (source instanceof CageDeformer) {
-      const raw = rawOf(source, C);
-      method = source.method;
-      dim = source.dim;
-      count = raw.count;
-      rowLength = raw.rowLength;
+    let parts: Part[];
+    if (!isRows(source)) {
+      const shards: readonly CageDeformer[] = source instanceof CageDeformer ? [source] : source;
+      if (shards.length === 0 || !shards.every((d) => d instanceof CageDeformer)) throw new SomiglianaError('bad-argument', `${C}: give a CageDeformer or a non-empty array of them (shards in point order)`);
+      const first = shards[0];
+      const raws = shards.map((d) => rawOf(d, C));
+      method = first.method;
+      dim = first.dim;
+      rowLength = raws[0].rowLength;
+      parts = [];
+      let at = raws[0].start;
+      for (const [k, d] of shards.entries()) {
+        const r = raws[k];
+        if (d.method !== method || d.dim !== dim || r.rowLength !== rowLength || r.start !== at) {
+          throw new SomiglianaError('bad-argument', `${C}: shard ${k} (points ${r.start}…${r.start + r.count - 1}, ${d.method}) does not continue shard ${k - 1} (up to point ${at - 1}, ${method}) of the same cage`);
+        }
+        parts.push({ first: r.start - raws[0].start, count: r.count, rows: r });
+        at += r.count;
+      }
+      count = at - raws[0].start;
       if (options.cage) {
         const cage = options.cage;
-        if (cage.dim !== dim || cage.vertexCount !== source.cageVertices) {
-          throw new SomiglianaError('bad-argument', `${C}: options.cage (${cage.dim}D, ${cage.vertexCount} vertices) is not the deformer's cage (${dim}D, ${source.cageVertices} vertices)`);
+        if (cage.dim !== dim || cage.vertexCount !== first.cageVertices) {
+          throw new SomiglianaError('bad-argument', `${C}: options.cage (${cage.dim}D, ${cage.vertexCount} vertices) is not the deformer's cage (${dim}D, ${first.cageVertices} vertices)`);
         }
-        src = { kind: 'cage', cage, method: raw.methodCode };
+        src = { kind: 'cage', cage, method: raws[0].methodCode };
       } else {
-        src = { kind: 'coords', raw };
+        src = { kind: 'coords', raw: raws[0] };
       }
     } else {
       const code = methodCode(source.method, C);
@@ -238,6 +263,7 @@ export class GPUDeformer {
         throw new SomiglianaError('bad-argument', `${C}: rows has ${source.rows.length} numbers; ${count} points × ${rowLength} (${method}, this cage) need ${count * rowLength}`);
       }
       src = { kind: 'cage', cage: source.cage, method: code };
+      parts = [{ first: 0, count, rows: source.rows }];
     }
     if (count < 1) throw new SomiglianaError('bad-argument', `${C}: there are no points`);
     if (options.indices && dim !== 3) throw new SomiglianaError('bad-argument', `${C}: indices (vertex normals) need 3D points`);
@@ -259,12 +285,12 @@ export class GPUDeformer {
     const outBytes = count * dim * 4;
     if (outBytes > limit) refuse(`the ${count} deformed points take ${outBytes} bytes, more than the ${limit}-byte storage buffer limit`);
 
-    const g = new GPUDeformer(device, name, owns, src, method, dim, count, rowLength, maxBytes);
+    const g = new GPUDeformer(device, name, owns, src, method, dim, parts, rowLength, maxBytes);
     try {
       device.pushErrorScope('out-of-memory');
       device.pushErrorScope('validation');
       const t0 = performance.now();
-      g.build(source instanceof CageDeformer ? rawOf(source, C) : source.rows, options.indices);
+      g.build(parts, options.indices);
       await device.queue.onSubmittedWorkDone();
       (g as { uploadMs: number }).uploadMs = performance.now() - t0;
       const invalid = await device.popErrorScope();
@@ -278,19 +304,32 @@ export class GPUDeformer {
     return g;
   }
 
+  /**
+   * The coordinates of a `DeformerPool` (3D) on the GPU: its shards are read back
+   * (`toBytes`), uploaded, and freed here; the pool is left as it was. `cage` is the pool's.
+   */
+  static async fromPool(pool: DeformerPool, cage: Cage, options: Omit<GPUDeformerOptions, 'cage'> = {}): Promise<GPUDeformer> {
+    const bytes = await pool.toBytes();
+    const shards: CageDeformer[] = [];
+    try {
+      for (const b of bytes) shards.push(CageDeformer.fromBytes(cage, b));
+      return await GPUDeformer.create(shards, { ...options, cage });
+    } finally {
+      for (const d of shards) d.dispose();
+    }
+  }
+
   private buffer(size: number, usage: number, label: string): GPUBuffer {
     const b = this.device.createBuffer({ size: Math.max(16, Math.ceil(size / 4) * 4), usage, label });
     this.buffers.add(b);
     return b;
   }
 
-  private build(rows: RawCoordinates | ArrayLike<number>, indices: ArrayLike<number> | undefined): void {
+  private build(parts: Part[], indices: ArrayLike<number> | undefined): void {
     const dev = this.device;
     const S = USAGE.STORAGE;
     const D = USAGE.COPY_DST;
     const n = this.rowLength;
-    const blocks = Math.ceil(this.count / BLOCK);
-    const perChunk = Math.ceil(blocks / this.rowBuffers);
     const width = this.dim + this.dim * this.dim;
     this.frameBuffer = this.buffer(FRAME_BYTES, USAGE.UNIFORM | D, 'frame');
     this.coefBuffer = this.buffer(n * width * 4, S | D, 'coefficients');
@@ -300,26 +339,29 @@ export class GPUDeformer {
     const layout = this.deformPipeline.getBindGroupLayout(0);
     // Uploads in batches of whole blocks, at most 16 MiB at a time.
     const batchBlocks = Math.max(1, Math.floor((16 << 20) / (BLOCK * n * 4)));
-    for (let c = 0; c < this.rowBuffers; c++) {
-      const b0 = c * perChunk;
-      const nb = Math.min(perChunk, blocks - b0);
-      const rowsBuf = this.buffer(nb * BLOCK * n * 4, S | D, `rows ${c}`);
-      for (let b = 0; b < nb; b += batchBlocks) {
-        const k = Math.min(batchBlocks, nb - b);
-        const first = (b0 + b) * BLOCK;
-        const pts = Math.min(k * BLOCK, this.count - first);
-        const data = new Float32Array(k * BLOCK * n);
-        if (rows instanceof RawCoordinates) guard('GPUDeformer.create', () => rows.gpuRows(first, pts, data));
-        else blockRows(rows, n, first, pts, data);
-        dev.queue.writeBuffer(rowsBuf, b * BLOCK * n * 4, data);
+    for (const part of parts) {
+      const blocks = Math.ceil(part.count / BLOCK);
+      for (let b0 = 0; b0 < blocks; b0 += this.perChunk) {
+        const nb = Math.min(this.perChunk, blocks - b0);
+        const rowsBuf = this.buffer(nb * BLOCK * n * 4, S | D, `rows ${this.chunks.length}`);
+        for (let b = 0; b < nb; b += batchBlocks) {
+          const k = Math.min(batchBlocks, nb - b);
+          const first = (b0 + b) * BLOCK;
+          const pts = Math.min(k * BLOCK, part.count - first);
+          const data = new Float32Array(k * BLOCK * n);
+          const rows = part.rows;
+          if (rows instanceof RawCoordinates) guard('GPUDeformer.create', () => rows.gpuRows(first, pts, data));
+          else blockRows(rows, n, first, pts, data);
+          dev.queue.writeBuffer(rowsBuf, b * BLOCK * n * 4, data);
+        }
+        const uniform = this.buffer(CHUNK_BYTES, USAGE.UNIFORM | D, `chunk ${this.chunks.length}`);
+        dev.queue.writeBuffer(uniform, 0, new Uint32Array([part.first + b0 * BLOCK, Math.min(nb * BLOCK, part.count - b0 * BLOCK), nb, 0]));
+        const bind = dev.createBindGroup({
+          layout,
+          entries: [this.frameBuffer, uniform, this.coefBuffer, rowsBuf, this.positionBuffer].map((buffer, binding) => ({ binding, resource: { buffer } })),
+        });
+        this.chunks.push({ rows: rowsBuf, uniform, bind, blocks: nb });
       }
-      const uniform = this.buffer(CHUNK_BYTES, USAGE.UNIFORM | D, `chunk ${c}`);
-      dev.queue.writeBuffer(uniform, 0, new Uint32Array([b0 * BLOCK, Math.min(nb * BLOCK, this.count - b0 * BLOCK), nb, 0]));
-      const bind = dev.createBindGroup({
-        layout,
-        entries: [this.frameBuffer, uniform, this.coefBuffer, rowsBuf, this.positionBuffer].map((buffer, binding) => ({ binding, resource: { buffer } })),
-      });
-      this.chunks.push({ rows: rowsBuf, uniform, bind, blocks: nb });
     }
     if (indices) this.buildNormals(indices);
     if (dev.features.has('timestamp-query')) this.querySet = dev.createQuerySet({ type: 'timestamp', count: 2 });
@@ -526,6 +568,10 @@ export class GPUDeformer {
   }
 }
 
+function isRows(s: CageDeformer | readonly CageDeformer[] | GPURows): s is GPURows {
+  return !(s instanceof CageDeformer) && !Array.isArray(s);
+}
+
 /** Rows in logical order, point after point, into blocks of 64 (see `RawCoordinates.gpuRows`). */
 function blockRows(rows: ArrayLike<number>, n: number, first: number, count: number, out: Float32Array): void {
   out.fill(0);
@@ -562,68 +608,88 @@ export interface AutoDeformer {
 
 /**
  * A deformer for `points` (flat, `dim` per point) in `cage`: on the GPU when `navigator.gpu`
- * and an adapter exist (the coordinates computed on this thread with `CageDeformer.compute`,
- * then uploaded), else on the CPU (3D: a `DeformerPool` of workers; 2D: a `CageDeformer` on
- * this thread). `reason` says which and why.
+ * and an adapter exist, else on the CPU; `reason` says which and why. In 3D the coordinates are
+ * computed by a `DeformerPool` of workers (off this thread) and, for the GPU, uploaded from it
+ * (`GPUDeformer.fromPool`); in 2D by `CageDeformer.compute` on this thread.
  */
 export async function createDeformer(cage: Cage, points: ArrayLike<number>, options: AutoDeformerOptions = {}): Promise<AutoDeformer> {
-  let why: string;
+  let why = '';
+  let device: { device: GPUDevice; adapterName: string } | null = null;
   if (options.gpu === false) why = 'the GPU was not requested';
   else if (typeof navigator === 'undefined' || !navigator.gpu) why = 'WebGPU is not available (no navigator.gpu)';
-  else {
-    why = '';
-    let device: { device: GPUDevice; adapterName: string } | null = null;
-    if (!options.gpuOptions?.device) {
-      try {
-        device = await requestGPUDevice(options.gpuOptions?.timestamps ?? true);
-      } catch (e) {
-        why = e instanceof Error ? e.message.replace(/^requestGPUDevice: /, '') : String(e);
-      }
+  else if (!options.gpuOptions?.device) {
+    try {
+      device = await requestGPUDevice(options.gpuOptions?.timestamps ?? true);
+    } catch (e) {
+      why = e instanceof Error ? e.message.replace(/^requestGPUDevice: /, '') : String(e);
     }
+  }
+  const gpuOptions = { ...options.gpuOptions, ...(device ?? {}), destroyDevice: device !== null || options.gpuOptions?.destroyDevice };
+  const onGpu = (g: GPUDeformer): AutoDeformer => ({
+    backend: 'gpu',
+    reason: `GPU (${g.adapterName})`,
+    count: g.count,
+    gpu: g,
+    deform: (c, p, out) => g.deform(c, p, out),
+    dispose: () => g.dispose(),
+  });
+  /** Tries the GPU; a refusal of the device (memory, errors) becomes the reason of the CPU path. */
+  const tryGpu = async (make: () => Promise<GPUDeformer>): Promise<GPUDeformer | null> => {
+    try {
+      return await make();
+    } catch (e) {
+      if (!(e instanceof SomiglianaError) || (e.code !== 'gpu-memory' && e.code !== 'gpu-error')) throw e;
+      why = e.message.replace(/^GPUDeformer\.create: /, '');
+      return null;
+    }
+  };
+  try {
+    if (cage.dim === 2) {
+      const d = await CageDeformer.compute(cage, points, precomputeOptions(options));
+      if (!why) {
+        try {
+          const g = await tryGpu(() => GPUDeformer.create(d, { ...gpuOptions, cage }));
+          if (g) {
+            d.dispose();
+            return onGpu(g);
+          }
+        } catch (e) {
+          d.dispose();
+          throw e;
+        }
+      }
+      return {
+        backend: 'cpu',
+        reason: `CPU, this thread: ${why}`,
+        count: d.count,
+        gpu: null,
+        deform: async (c, p, out) => d.deform(c, p, out),
+        dispose: () => d.dispose(),
+      };
+    }
+    const pool = await DeformerPool.create(cage, points, options);
     if (!why) {
-      let cpu: CageDeformer;
       try {
-        cpu = await CageDeformer.compute(cage, points, precomputeOptions(options));
+        const g = await tryGpu(() => GPUDeformer.fromPool(pool, cage, gpuOptions));
+        if (g) {
+          pool.dispose();
+          return onGpu(g);
+        }
       } catch (e) {
-        device?.device.destroy();
+        pool.dispose();
         throw e;
       }
-      try {
-        const g = await GPUDeformer.create(cpu, { ...options.gpuOptions, ...(device ?? {}), destroyDevice: device !== null || options.gpuOptions?.destroyDevice, cage });
-        return {
-          backend: 'gpu',
-          reason: `GPU (${g.adapterName})`,
-          count: g.count,
-          gpu: g,
-          deform: (c, p, out) => g.deform(c, p, out),
-          dispose: () => g.dispose(),
-        };
-      } catch (e) {
-        if (!(e instanceof SomiglianaError) || (e.code !== 'gpu-memory' && e.code !== 'gpu-error')) throw e;
-        why = e.message.replace(/^GPUDeformer\.create: /, '');
-      } finally {
-        cpu.dispose();
-      }
     }
-  }
-  if (cage.dim === 2) {
-    const d = await CageDeformer.compute(cage, points, precomputeOptions(options));
     return {
       backend: 'cpu',
-      reason: `CPU, this thread: ${why}`,
-      count: d.count,
+      reason: `CPU, ${pool.workers} worker${pool.workers === 1 ? '' : 's'}: ${why}`,
+      count: pool.count,
       gpu: null,
-      deform: async (c, p, out) => d.deform(c, p, out),
-      dispose: () => d.dispose(),
+      deform: (c, p, out) => pool.deform(c, p, out),
+      dispose: () => pool.dispose(),
     };
+  } catch (e) {
+    if (device && !why) device.device.destroy();
+    throw e;
   }
-  const pool = await DeformerPool.create(cage, points, options);
-  return {
-    backend: 'cpu',
-    reason: `CPU, ${pool.workers} worker${pool.workers === 1 ? '' : 's'}: ${why}`,
-    count: pool.count,
-    gpu: null,
-    deform: (c, p, out) => pool.deform(c, p, out),
-    dispose: () => pool.dispose(),
-  };
 }
