@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench:browser [-- --json] [-- --quick]`: the precompute in headless Chromium (the
+// `npm run bench:browser [-- --json] [-- --quick] [-- --skip=gpu]`: the precompute in headless Chromium (the
 // system browser that tests/browser/find-browser.mjs finds, with tests/browser/chromium.mjs's
 // flags) beside the same wasm on the same points in Node, in one run: one worker of the
 // library's DeformerPool against Node's CageDeformer.create, the pool with every worker against
@@ -30,7 +30,7 @@
 //              strictly inside the cage, the bench page's `__bench.points(id)`)
 //   target(value, op, goal)  'ok' or 'MISSED' for value op goal (op: '<=' or '>=')
 // and stores the result: `cases[id]` (an object per case id) as `<key>` in that case's entry of
-// the JSON's `cases`, `summary` as `<key>` at the top level. A section that throws is reported
+// the JSON's `cases`, `summary` as `<key>` at the top level. `--skip=<key>[,<key>]` leaves sections out. A section that throws is reported
 // (its message as `<key>: { error }`) and the run goes on.
 import { spawn } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
@@ -45,6 +45,7 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const json = process.argv.includes('--json');
 const quick = process.argv.includes('--quick');
 const say = (s) => !json && process.stdout.write(`${s}\n`);
+const skip = new Set(process.argv.filter((a) => a.startsWith('--skip=')).flatMap((a) => a.slice(7).split(',')));
 const SECTIONS = [{ key: 'gpu', file: join(root, 'scripts', 'bench-browser-gpu.mjs') }];
 const TARGETS = { chromiumOverNode: ['<=', 1.2], poolSpeedup: ['>=', 1.8], pairsPerSecond: ['>=', 8e6] };
 
@@ -71,7 +72,7 @@ for (const c of cases) c.urls = { mesh: `/bench-data/${c.id}/mesh.obj`, cage: `/
 
 // ---------------------------------------------------------------- server and browser
 function startVite() {
-  const args = ['--config', 'tests/browser/vite.config.mjs', '--port', '0', '--strictPort', '--host', '127.0.0.1'];
+  const args = ['--config', 'tests/browser/vite.config.mjs', '--port', '0', '--strictPort', '--bypass-lock', '--host', '127.0.0.1'];
   const child = spawn(join(root, 'node_modules', '.bin', 'vite'), args, { cwd: root, env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' }, stdio: ['ignore', 'pipe', 'pipe'] });
   return new Promise((resolve, reject) => {
     let out = '';
@@ -142,9 +143,11 @@ for (const c of cases) {
     lib.CageDeformer.create(cage, pts).dispose();
     const node = performance.now() - t0;
     const main = (await page.evaluate((id) => window.__bench.main(id), c.id)).ms;
+    const startOne = Math.max(...(await page.evaluate((id) => window.__bench.startup(id, 1), c.id)));
     const one = await page.evaluate((id) => window.__bench.pool(id, 1), c.id);
+    const startAll = Math.max(...(await page.evaluate(([id, w]) => window.__bench.startup(id, w), [c.id, workers])));
     const all = await page.evaluate(([id, w]) => window.__bench.pool(id, w), [c.id, workers]);
-    perRound.push({ node, main, one: one.ms, all: all.ms, oneFirstProgressMs: one.firstProgressMs, allFirstProgressMs: all.firstProgressMs });
+    perRound.push({ node, main, one: one.ms, all: all.ms, startOne, startAll, oneFirstProgressMs: one.firstProgressMs, allFirstProgressMs: all.firstProgressMs });
   }
   cage.dispose();
   const best = (k) => Math.min(...perRound.map((x) => x[k]));
@@ -154,7 +157,12 @@ for (const c of cases) {
     workers,
     pairsPerSecond: pairs / (best('one') / 1e3),
     nodePairsPerSecond: pairs / (best('node') / 1e3),
-    ms: { node: best('node'), chromiumMain: best('main'), chromiumOneWorker: best('one'), chromiumPool: best('all') },
+    ms: { node: best('node'), chromiumMain: best('main'), chromiumOneWorker: best('one'), chromiumPool: best('all'), startupOneWorker: best('startOne'), startupPool: best('startAll') },
+    /** The same ratios with each worker's start-up (no points) taken off: what the compute itself gives. */
+    lessStartup: {
+      chromiumOverNode: median(perRound.map((x) => (x.one - x.startOne) / x.node)),
+      poolSpeedup: median(perRound.map((x) => (x.one - x.startOne) / (x.all - x.startAll))),
+    },
     rounds: perRound,
   };
   results.cases.push({ id: c.id, name: c.name, points: c.points, cageVertices: c.cageVertices, cageFaces: c.cageFaces, precompute });
@@ -163,19 +171,21 @@ for (const c of cases) {
   say(`Chromium, page thread       ${precompute.ms.chromiumMain.toFixed(0).padStart(10)}`);
   say(`Chromium, pool of 1 worker  ${precompute.ms.chromiumOneWorker.toFixed(0).padStart(10)}`);
   say(`Chromium, pool of ${workers} workers ${precompute.ms.chromiumPool.toFixed(0).padStart(10)}`);
+  say(`worker start-up, no points: 1 worker ${precompute.ms.startupOneWorker.toFixed(0)} ms, ${workers} at once ${precompute.ms.startupPool.toFixed(0)} ms`);
   say('figure                 value       target     ');
   for (const [k, [op, goal]] of Object.entries(TARGETS)) {
     const v = precompute[k];
     const shown = k === 'pairsPerSecond' ? v.toExponential(2) : v.toFixed(3);
     say(`${k.padEnd(20)} ${shown.padStart(9)}   ${op === '<=' ? '≤' : '≥'} ${String(k === 'pairsPerSecond' ? goal.toExponential(0) : goal).padEnd(6)} ${target(v, op, goal)}`);
   }
+  say(`less start-up: chromiumOverNode ${precompute.lessStartup.chromiumOverNode.toFixed(3)}, poolSpeedup ${precompute.lessStartup.poolSpeedup.toFixed(3)}`);
   say(`(Node: ${precompute.nodePairsPerSecond.toExponential(2)} pairs/s; ratios are medians of per-round ratios)`);
 }
 await page.close();
 
 // ---------------------------------------------------------------- sections in other modules
 for (const s of SECTIONS) {
-  if (!existsSync(s.file)) continue;
+  if (!existsSync(s.file) || skip.has(s.key)) continue;
   try {
     const mod = await import(pathToFileURL(s.file).href);
     const ctx = { root, quick, json, say, browser, openPage, baseUrl: vite.url, lib, cases: cases.map((c) => ({ ...c })), target };

@@ -1,9 +1,10 @@
 // The page scripts/bench-browser.mjs drives: nothing is drawn; `window.__bench` loads a case
 // (OBJ files the script serves under /bench-data/) and times the precompute in the page's own
 // thread and in a `DeformerPool` of any number of workers, with the library a user would load.
-import { Cage, CageDeformer, init, objTriangles, parseObj } from '../../src/index.ts';
+import { Cage, CageDeformer, compileWasm, init, objTriangles, parseObj } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import { DeformerPool } from '../../src/pool.ts';
+import type { WorkerReply, WorkerRequest } from '../../src/worker.ts';
 
 interface Case {
   cage: Cage;
@@ -79,6 +80,30 @@ const bench = {
     const out = { ms, bytes: pool.bytes, workers: pool.workers, firstProgressMs: first };
     pool.dispose();
     return out;
+  },
+
+  /**
+   * The start-up of `workers` of the pool's workers at once, without points: from `new Worker`
+   * to their `ready` (module load, wasm instantiation from the compiled module, the cage), ms each.
+   */
+  async startup(id: string, workers: number): Promise<number[]> {
+    const c = get(id);
+    const wasm = await compileWasm();
+    const t0 = performance.now();
+    return Promise.all(
+      Array.from({ length: workers }, () => {
+        const w = new Worker(new URL('../../src/worker.ts', import.meta.url), { type: 'module' });
+        return new Promise<number>((resolve, reject) => {
+          w.onmessage = (ev: MessageEvent<WorkerReply>) => {
+            if (ev.data.type === 'ready') resolve(performance.now() - t0);
+            else if (ev.data.type === 'error') reject(new Error(ev.data.error.message));
+            if (ev.data.type !== 'progress') w.terminate();
+          };
+          const msg: WorkerRequest = { type: 'start', wasm, cagePositions: c.cagePositions, cageFaces: c.cageFaces, points: new Float64Array(0), range: [0, 0], method: 'somigliana' };
+          w.postMessage(msg);
+        });
+      }),
+    );
   },
 };
 
