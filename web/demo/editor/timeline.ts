@@ -1,0 +1,695 @@
+// The pose library and the timeline of the editor: a "Poses & animation" folder in the panel
+// (save, apply, rename, overwrite, delete, import and export poses and the whole library), a
+// timeline dock under the view (keys dragged in time, play / pause, scrub, loop at the chosen
+// frame rate, the interpolation), the three interpolations side by side, and the animation's
+// export (GLB, or an OBJ per frame in a tar file) with progress and cancel. The data and its
+// file format are poselib.ts; the cage at a time is the library's CageAnimation; the meshes are
+// deformed by the editor's worker pool (off the main thread).
+import { Box3, BufferGeometry, Float32BufferAttribute, Mesh, MeshStandardMaterial, Vector3 } from 'three';
+import type { Controller, GUI } from 'lil-gui';
+import { frameTimes, INTERPOLATIONS, objPositions, parseObj, writeGlb, writeObj } from '../../src/index.ts';
+import type { CageAnimation, Interpolation } from '../../src/index.ts';
+import { createCageHelper } from '../../src/three.ts';
+import type { CageHelper } from '../../src/three.ts';
+import { download } from '../common/page.ts';
+import { frameBox } from './display.ts';
+import type { Editor } from './editor.ts';
+import { writeMeshObj } from './io.ts';
+import { fromUp, toUp } from './models.ts';
+import type { Model } from './models.ts';
+import { notice, showError, ui } from './page.ts';
+import { decodeAnim, PoseLibrary, PoseLibraryError } from './poselib.ts';
+import type { AnimState } from './poselib.ts';
+
+const STORE = 'somigliana.editor.poses.';
+const MODE_NAMES: Record<Interpolation, string> = { linear: 'linear', smooth: 'smooth', similarity: 'similarity' };
+const SIDE_COLOURS: Record<Interpolation, number> = { linear: 0x6b8fd6, smooth: 0xb07cc6, similarity: 0xe9804b };
+
+/** A tar archive (POSIX ustar) of text files: what the OBJ sequence export downloads. */
+export function tar(files: { name: string; text: string }[]): Uint8Array {
+  const enc = new TextEncoder();
+  const parts: Uint8Array[] = [];
+  for (const f of files) {
+    const data = enc.encode(f.text);
+    const h = new Uint8Array(512);
+    const put = (s: string, at: number): void => h.set(enc.encode(s), at);
+    put(f.name, 0);
+    put('0000644\0', 100);
+    put('0000000\0', 108);
+    put('0000000\0', 116);
+    put(`${data.length.toString(8).padStart(11, '0')}\0`, 124);
+    put(`${Math.floor(Date.now() / 1000).toString(8).padStart(11, '0')}\0`, 136);
+    put('        ', 148);
+    put('0', 156);
+    put('ustar\0' + '00', 257);
+    let sum = 0;
+    for (const b of h) sum += b;
+    put(`${sum.toString(8).padStart(6, '0')}\0 `, 148);
+    parts.push(h, data, new Uint8Array((512 - (data.length % 512)) % 512));
+  }
+  parts.push(new Uint8Array(1024));
+  const out = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
+  let at = 0;
+  for (const p of parts) {
+    out.set(p, at);
+    at += p.length;
+  }
+  return out;
+}
+
+/** What the browser tests (tests/browser/editor-anim.spec.mjs) read and drive. */
+export interface AnimationHooks {
+  readonly time: number;
+  readonly playing: boolean;
+  readonly interpolation: Interpolation;
+  readonly fps: number;
+  poses(): string[];
+  /** The keys with their poses' cages (flat xyz, the editor's frame). */
+  keys(): { time: number; pose: string; cage: number[] }[];
+  /** The side meshes of the comparison (their interpolation, positions in view A, offset removed). */
+  sides(): { mode: Interpolation; positions: number[] }[];
+  libraryJson(): string;
+}
+
+declare global {
+  interface Window {
+    __anim?: AnimationHooks;
+  }
+}
+
+/** The other interpolations drawn beside the main view's mesh: a mesh and a cage each. */
+interface Side {
+  mode: Interpolation;
+  offset: number;
+  mesh: Mesh;
+  cage: CageHelper;
+}
+
+export class Animation {
+  library: PoseLibrary | null = null;
+  /** The playhead (seconds). */
+  time = 0;
+  playing = false;
+  /** The three interpolations side by side in view A. */
+  compare = false;
+  private model: Model | null = null;
+  private anim: CageAnimation | null = null;
+  private last = 0;
+  private exporting: AbortController | null = null;
+  private sides: Side[] = [];
+  private sideJob = 0;
+  private sidesPending: Promise<void> = Promise.resolve();
+  private readonly choice = { name: 'pose', pose: '', keyTime: 0, interpolation: 'similarity' as Interpolation, fps: 30, loop: true, compare: false };
+  private readonly controllers: Record<string, Controller> = {};
+  private readonly dock: HTMLDivElement;
+  private readonly track: HTMLDivElement;
+  private readonly scrub: HTMLInputElement;
+  private readonly playButton: HTMLButtonElement;
+  private readonly clock: HTMLSpanElement;
+  private readonly legend: HTMLSpanElement;
+  private readonly poseInput: HTMLInputElement;
+  private readonly libraryInput: HTMLInputElement;
+
+  constructor(private readonly ed: Editor, gui: GUI) {
+    this.dock = document.createElement('div');
+    this.dock.id = 'timeline';
+    this.dock.className = 'panel';
+    this.dock.innerHTML = `<button id="timeline-play" type="button" aria-label="play">▶</button>
+      <div id="timeline-lane"><div id="timeline-keys"></div><input id="timeline-scrub" type="range" min="0" max="1" step="any" value="0" aria-label="time" /></div>
+      <span id="timeline-clock">0.00 s</span><span id="timeline-legend"></span>`;
+    // In the page's dock under the notices and the status line when it has one (the layout stacks them).
+    (document.getElementById('dock') ?? document.body).append(this.dock);
+    const q = <T extends HTMLElement>(id: string): T => this.dock.querySelector(`#${id}`) as T;
+    this.playButton = q('timeline-play');
+    this.track = q('timeline-keys');
+    this.scrub = q('timeline-scrub');
+    this.clock = q('timeline-clock');
+    this.legend = q('timeline-legend');
+    this.playButton.addEventListener('click', () => (this.playing ? this.pause() : this.play()));
+    this.scrub.addEventListener('input', () => this.seek(Number(this.scrub.value)));
+    this.poseInput = this.fileInput('poselib-pose-file', '.obj', (f) => this.importPose(f));
+    this.libraryInput = this.fileInput('poselib-library-file', '.json', (f) => this.importLibrary(f));
+    ui.progressCancel.addEventListener('click', () => this.exporting?.abort());
+    this.buildPanel(gui);
+    this.dock.hidden = true;
+    const self = this;
+    window.__anim = {
+      get time() {
+        return self.time;
+      },
+      get playing() {
+        return self.playing;
+      },
+      get interpolation() {
+        return self.library?.interpolation ?? 'similarity';
+      },
+      get fps() {
+        return self.library?.fps ?? 30;
+      },
+      poses: () => self.library?.poses.map((p) => p.name) ?? [],
+      keys: () => self.library?.keys.map((k) => ({ time: k.time, pose: k.pose, cage: Array.from(self.library!.get(k.pose)!.cage) })) ?? [],
+      sides: () =>
+        self.sides.map((s) => ({
+          mode: s.mode,
+          positions: Array.from(s.mesh.geometry.getAttribute('position').array as Float32Array, (x, i) => (i % 3 === 0 ? x - s.offset : x)),
+        })),
+      libraryJson: () => self.libraryJson(),
+    };
+  }
+
+  /** Resolves when the side meshes show the current time. */
+  sidesDone(): Promise<void> {
+    return this.sidesPending;
+  }
+
+  private fileInput(id: string, accept: string, then: (f: File) => Promise<void>): HTMLInputElement {
+    const input = document.createElement('input');
+    input.id = id;
+    input.type = 'file';
+    input.accept = accept;
+    input.hidden = true;
+    input.addEventListener('change', () => {
+      const f = input.files?.[0];
+      input.value = '';
+      if (f) this.ed.track(then(f));
+    });
+    document.body.append(input);
+    return input;
+  }
+
+  private buildPanel(gui: GUI): void {
+    const f = gui.addFolder('Poses & animation');
+    const c = this.choice;
+    const run = (fn: () => void): (() => void) => () => {
+      try {
+        fn();
+      } catch (e) {
+        showError(e);
+      }
+    };
+    const actions = {
+      save: run(() => this.savePose(c.name)),
+      apply: run(() => this.applyPose(c.pose)),
+      rename: run(() => this.renamePose(c.pose, c.name)),
+      overwrite: run(() => this.overwritePose(c.pose)),
+      remove: run(() => this.removePose(c.pose)),
+      exportPose: run(() => this.exportPose(c.pose)),
+      importPose: () => this.poseInput.click(),
+      exportLibrary: run(() => this.exportLibrary()),
+      importLibrary: () => this.libraryInput.click(),
+      key: run(() => this.keyPose(c.pose, c.keyTime)),
+      unkey: run(() => this.removeKeyAt(this.time)),
+      demo: run(() => this.turnDemo()),
+      glb: () => this.ed.track(this.exportAnimation('glb')),
+      objs: () => this.ed.track(this.exportAnimation('obj')),
+    };
+    this.controllers.name = f.add(c, 'name').name('name');
+    f.add(actions, 'save').name('save current pose as name');
+    this.controllers.pose = f.add(c, 'pose', ['']).name('pose');
+    f.add(actions, 'apply').name('apply pose');
+    f.add(actions, 'rename').name('rename pose to name');
+    f.add(actions, 'overwrite').name('overwrite pose with current');
+    f.add(actions, 'remove').name('delete pose');
+    f.add(actions, 'exportPose').name('export pose (OBJ)');
+    f.add(actions, 'importPose').name('import pose (OBJ)…');
+    f.add(actions, 'exportLibrary').name('export library (JSON)');
+    f.add(actions, 'importLibrary').name('import library (JSON)…');
+    const t = f.addFolder('Timeline');
+    t.add(c, 'keyTime', 0, 60, 0.01).name('key time (s)');
+    t.add(actions, 'key').name('key pose at key time');
+    t.add(actions, 'unkey').name('remove key at playhead');
+    this.controllers.interpolation = t
+      .add(c, 'interpolation', INTERPOLATIONS)
+      .name('interpolation')
+      .onChange((m: Interpolation) => this.setInterpolation(m));
+    this.controllers.fps = t
+      .add(c, 'fps', 1, 120, 1)
+      .name('frames a second')
+      .onFinishChange((v: number) => this.setFps(v));
+    this.controllers.loop = t
+      .add(c, 'loop')
+      .name('loop')
+      .onChange((v: boolean) => {
+        if (this.library) this.library.loop = v;
+        this.save();
+      });
+    this.controllers.compare = t
+      .add(c, 'compare')
+      .name('three interpolations side by side')
+      .onChange((v: boolean) => this.setCompare(v));
+    t.add(actions, 'demo').name('demo: a 120° turn');
+    t.add(actions, 'glb').name('export animation (GLB)');
+    t.add(actions, 'objs').name('export frames (OBJ sequence, tar)');
+  }
+
+  // --- model, state and persistence -----------------------------------------------------------
+
+  /** A new model: its library from the state (link or autosave) when given, else the one kept for it. */
+  modelChanged(model: Model, state: AnimState | null | undefined): void {
+    this.pause();
+    this.setCompare(false);
+    this.model = model;
+    this.library = new PoseLibrary(model.rest);
+    if (!(state && this.library.load(state))) {
+      const kept = this.stored(model);
+      if (kept) this.library.load(kept);
+    }
+    this.time = this.library.span[0];
+    this.changed(false);
+  }
+
+  private stored(model: Model): AnimState | null {
+    try {
+      return decodeAnim(JSON.parse(localStorage.getItem(STORE + model.id) ?? 'null'));
+    } catch {
+      return null;
+    }
+  }
+
+  /** The library for the share link and the autosave. */
+  state(): AnimState | null {
+    return this.library && (this.library.poses.length > 0 || this.library.keys.length > 0) ? this.library.state() : null;
+  }
+
+  /** Keeps the library for this model (localStorage) and saves the state (link, autosave). */
+  private save(): void {
+    const m = this.model;
+    if (!m || !this.library) return;
+    try {
+      localStorage.setItem(STORE + m.id, JSON.stringify(this.library.state()));
+    } catch {
+      // storage full or disabled: the link still carries the library
+    }
+    this.ed.scheduleSave();
+  }
+
+  /** The library changed: the animation, the panel's list, the dock; saved unless `persist` is false. */
+  private changed(persist = true): void {
+    const lib = this.library;
+    if (!lib) return;
+    try {
+      this.anim = lib.animation();
+    } catch (e) {
+      this.anim = null;
+      showError(e);
+    }
+    const names = lib.poses.map((p) => p.name);
+    if (!names.includes(this.choice.pose)) this.choice.pose = names[0] ?? '';
+    this.controllers.pose = this.controllers.pose.options(names.length ? names : ['']).name('pose');
+    Object.assign(this.choice, { interpolation: lib.interpolation, fps: lib.fps, loop: lib.loop });
+    for (const k of ['interpolation', 'fps', 'loop']) this.controllers[k].updateDisplay();
+    this.drawDock();
+    if (persist) this.save();
+  }
+
+  private need(name: string): void {
+    if (!this.library) throw new PoseLibraryError('no-model', 'no model is open');
+    if (!name || !this.library.get(name)) throw new PoseLibraryError('no-pose', name ? `no pose named '${name}'` : 'the library has no pose yet: save one first');
+  }
+
+  // --- the pose library -----------------------------------------------------------------------
+
+  savePose(name: string, cage: ArrayLike<number> = this.ed.cagePos): string {
+    if (!this.library) throw new PoseLibraryError('no-model', 'no model is open');
+    const n = this.library.save(name, cage);
+    this.choice.pose = n;
+    this.changed();
+    notice(`Pose '${n}' saved.`, 2000);
+    return n;
+  }
+
+  /** Applies a pose: one undo step. */
+  applyPose(name: string): void {
+    this.need(name);
+    this.pause();
+    this.ed.setCage(this.library!.get(name)!.cage);
+  }
+
+  renamePose(name: string, to: string): void {
+    this.need(name);
+    this.choice.pose = this.library!.rename(name, to);
+    this.changed();
+  }
+
+  overwritePose(name: string): void {
+    this.need(name);
+    this.library!.overwrite(name, this.ed.cagePos);
+    this.changed();
+  }
+
+  removePose(name: string): void {
+    this.need(name);
+    const keys = this.library!.remove(name);
+    this.changed();
+    notice(`Pose '${name}' deleted${keys ? ` with its ${keys} key${keys > 1 ? 's' : ''}` : ''}.`, 3000);
+  }
+
+  /** The pose as a deformed cage OBJ (the file's frame): loads as a pose here and as --deformed-cage in the CLI. */
+  poseObj(name: string): string {
+    this.need(name);
+    const m = this.model!;
+    const p = toUp(this.library!.get(name)!.cage, m.up);
+    const lines = [`# pose '${name}' of ${m.title}: a deformed cage written by the Somigliana editor`];
+    for (let i = 0; i < p.length; i += 3) lines.push(`v ${p[i]} ${p[i + 1]} ${p[i + 2]}`);
+    const f = m.cage.faces;
+    for (let i = 0; i < f.length; i += 3) lines.push(`f ${f[i] + 1} ${f[i + 1] + 1} ${f[i + 2] + 1}`);
+    return `${lines.join('\n')}\n`;
+  }
+
+  private exportPose(name: string): void {
+    download(`${name.replace(/[^\w.-]+/g, '_')}.obj`, this.poseObj(name), 'model/obj');
+  }
+
+  async importPose(file: File): Promise<void> {
+    const m = this.model;
+    if (!m || !this.library) return;
+    const p = objPositions(parseObj(await file.text(), file.name), 3);
+    if (p.length !== m.rest.length) {
+      throw new PoseLibraryError('vertex-count-mismatch', `${file.name}: the pose has ${p.length / 3} vertices, the rest cage (${m.origin.name}) has ${m.rest.length / 3}`);
+    }
+    this.savePose(file.name.replace(/\.obj$/i, ''), fromUp(p, m.up));
+  }
+
+  libraryJson(): string {
+    const m = this.model!;
+    return this.library!.toJson(m.id, (p) => toUp(p, m.up));
+  }
+
+  private exportLibrary(): void {
+    if (!this.model) return;
+    download(`${this.model.title.replace(/\.[a-z0-9]+$/i, '')}-poses.json`, this.libraryJson(), 'application/json');
+  }
+
+  async importLibrary(file: File): Promise<void> {
+    const m = this.model;
+    if (!m || !this.library) return;
+    this.pause();
+    this.library.fromJson(await file.text(), file.name, (p) => fromUp(p, m.up));
+    this.time = this.library.span[0];
+    this.changed();
+    notice(`${file.name}: ${this.library.poses.length} poses and ${this.library.keys.length} keys loaded.`, 3000);
+  }
+
+  // --- the timeline ---------------------------------------------------------------------------
+
+  keyPose(name: string, time: number): void {
+    this.need(name);
+    this.library!.addKey(Math.round(time * 1e6) / 1e6, name);
+    this.changed();
+  }
+
+  private removeKeyAt(time: number): void {
+    const lib = this.library;
+    if (!lib) return;
+    const i = lib.keys.findIndex((k) => Math.abs(k.time - time) < 0.5 / lib.fps);
+    if (i < 0) return notice('No key at the playhead.', 2000);
+    lib.removeKey(i);
+    this.changed();
+  }
+
+  setInterpolation(m: Interpolation): void {
+    if (!this.library) return;
+    this.library.interpolation = m;
+    this.changed();
+    this.seek(this.time);
+  }
+
+  setFps(fps: number): void {
+    if (!this.library || !(fps > 0)) return;
+    this.library.fps = fps;
+    this.changed();
+    this.seek(this.time);
+  }
+
+  /** The time snapped to the frame grid k / fps inside the keys' span. */
+  private snap(t: number): number {
+    const lib = this.library!;
+    const [a, b] = lib.span;
+    const s = Math.round(t * lib.fps) / lib.fps;
+    return Math.min(b, Math.max(a, s));
+  }
+
+  /** Shows the animation at `t` (snapped to a frame): the cage and, at the next frame, the mesh. */
+  seek(t: number): void {
+    if (!this.library || !this.anim) return;
+    if (this.ed.edit.active) return notice('The timeline moves the bound cage: bind the edited cage first (Tab).', 4000);
+    this.time = this.snap(t);
+    this.ed.setCage(this.anim.at(this.time), false);
+    this.updateSides();
+    this.drawClock();
+  }
+
+  play(): void {
+    const lib = this.library;
+    if (!lib || lib.keys.length < 2) return notice('Key at least two poses to play (Poses & animation → Timeline).', 4000);
+    if (this.time >= lib.span[1]) this.time = lib.span[0];
+    this.playing = true;
+    this.playButton.textContent = '❚❚';
+    this.playButton.setAttribute('aria-label', 'pause');
+    this.last = performance.now();
+    const tick = (now: number): void => {
+      if (!this.playing || !this.library) return;
+      const [a, b] = this.library.span;
+      let t = this.time + (now - this.last) / 1000;
+      this.last = now;
+      if (t > b) {
+        if (this.library.loop && b > a) t = a + ((t - a) % (b - a));
+        else {
+          this.seek(b);
+          return this.pause();
+        }
+      }
+      this.time = t;
+      const shown = this.snap(t);
+      if (!this.anim) return this.pause();
+      this.ed.setCage(this.anim.at(shown), false);
+      this.updateSides();
+      this.drawClock(shown);
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  }
+
+  pause(): void {
+    if (!this.playing) return;
+    this.playing = false;
+    this.time = this.library ? this.snap(this.time) : 0;
+    this.playButton.textContent = '▶';
+    this.playButton.setAttribute('aria-label', 'play');
+    this.drawClock();
+  }
+
+  private drawClock(shown = this.time): void {
+    const [a, b] = this.library?.span ?? [0, 0];
+    this.scrub.min = String(a);
+    this.scrub.max = String(Math.max(b, a + 1e-6));
+    this.scrub.step = String(1 / (this.library?.fps ?? 30));
+    this.scrub.value = String(shown);
+    this.clock.textContent = `${shown.toFixed(2)} s / ${b.toFixed(2)} s`;
+  }
+
+  /** The key markers, draggable in time along the lane. */
+  private drawDock(): void {
+    const lib = this.library;
+    this.dock.hidden = !lib || (lib.poses.length === 0 && lib.keys.length === 0);
+    this.track.replaceChildren();
+    if (!lib) return;
+    const [a, b] = lib.span;
+    // The lane shows at least 1 s, and a little past the last key so that it can be dragged later.
+    const end = Math.max(a + 1, b * 1.25);
+    this.keyScale = end;
+    lib.keys.forEach((k, i) => {
+      const m = document.createElement('button');
+      m.type = 'button';
+      m.className = 'timeline-key';
+      m.style.left = `${(k.time / end) * 100}%`;
+      m.title = `${k.pose} at ${k.time.toFixed(2)} s (drag to move)`;
+      m.textContent = k.pose;
+      m.addEventListener('pointerdown', (ev) => this.dragKey(ev, i, m));
+      this.track.append(m);
+    });
+    // The scrubber covers the keys' span within the lane.
+    this.scrub.style.marginLeft = `${(a / end) * 100}%`;
+    this.scrub.style.width = `${(Math.max(b - a, 1e-6) / end) * 100}%`;
+    this.drawClock();
+  }
+
+  private keyScale = 1;
+
+  private dragKey(ev: PointerEvent, i: number, m: HTMLElement): void {
+    ev.preventDefault();
+    m.setPointerCapture(ev.pointerId);
+    const rect = this.track.getBoundingClientRect();
+    const move = (e: PointerEvent): void => {
+      const t = ((e.clientX - rect.left) / rect.width) * this.keyScale;
+      const set = this.library!.moveKey(i, Math.round(t * 100) / 100);
+      m.style.left = `${(set / this.keyScale) * 100}%`;
+      m.title = `${this.library!.keys[i].pose} at ${set.toFixed(2)} s (drag to move)`;
+    };
+    const up = (): void => {
+      m.removeEventListener('pointermove', move);
+      m.removeEventListener('pointerup', up);
+      this.changed();
+      this.seek(this.time);
+    };
+    m.addEventListener('pointermove', move);
+    m.addEventListener('pointerup', up);
+  }
+
+  // --- the three interpolations side by side --------------------------------------------------
+
+  /**
+   * On: the two other interpolations are drawn left and right of the model in view A (each its
+   * mesh and cage, deformed by the same deformer), the camera frames the three.
+   */
+  setCompare(on: boolean): void {
+    for (const s of this.sides) {
+      this.ed.viewA.scene.remove(s.mesh, s.cage);
+      s.mesh.geometry.dispose();
+      (s.mesh.material as MeshStandardMaterial).dispose();
+      s.cage.dispose();
+    }
+    this.sides = [];
+    this.compare = on && !!this.model && !!this.ed.viewA.mesh;
+    this.choice.compare = this.compare;
+    this.controllers.compare?.updateDisplay();
+    this.legend.textContent = '';
+    if (!this.compare || !this.library) return this.ed.requestDeform();
+    const m = this.model!;
+    const box = new Box3().setFromArray(Array.from(m.rest));
+    const width = 1.3 * (box.max.x - box.min.x);
+    const others = INTERPOLATIONS.filter((x) => x !== this.library!.interpolation);
+    const main = this.ed.viewA.mesh!;
+    others.forEach((mode, j) => {
+      const g = new BufferGeometry();
+      g.setAttribute('position', new Float32BufferAttribute(new Float32Array(m.mesh.positions.length), 3));
+      g.setIndex(main.geometry.getIndex());
+      const mesh = new Mesh(g, new MeshStandardMaterial({ color: SIDE_COLOURS[mode], roughness: 0.55, metalness: 0.05 }));
+      const cage = createCageHelper({ positions: m.rest, faces: m.cage.faces }, { line: SIDE_COLOURS[mode] });
+      cage.handles.visible = false;
+      this.ed.viewA.scene.add(mesh, cage);
+      this.sides.push({ mode, offset: j === 0 ? -width : width, mesh, cage });
+    });
+    this.legend.textContent = `left: ${MODE_NAMES[others[0]]} · centre: ${MODE_NAMES[this.library.interpolation]} (edited) · right: ${MODE_NAMES[others[1]]}`;
+    this.updateSides();
+    const all = box.clone();
+    all.min.x -= width;
+    all.max.x += width;
+    frameBox(this.ed, all, new Vector3(0, 0.25, 1));
+  }
+
+  /** Deforms the side meshes for the current time (the latest request wins). */
+  private updateSides(): void {
+    if (!this.sides.length || !this.library) return;
+    const pool = this.ed.precompute.get(this.ed.method);
+    if (!pool) return;
+    const job = ++this.sideJob;
+    const t = this.snap(this.time);
+    const jobs: Promise<void>[] = [];
+    for (const s of this.sides) {
+      const anim = this.library.animation(s.mode);
+      if (!anim) continue;
+      const cage = anim.at(t);
+      const shifted = cage.map((x, i) => (i % 3 === 0 ? x + s.offset : x));
+      s.cage.setPositions(shifted);
+      const p = pool.deform(cage, this.ed.params).then((pos) => {
+        if (job !== this.sideJob || !this.sides.includes(s)) return;
+        const a = s.mesh.geometry.getAttribute('position') as Float32BufferAttribute;
+        const arr = a.array as Float32Array;
+        for (let i = 0; i < pos.length; i++) arr[i] = i % 3 === 0 ? pos[i] + s.offset : pos[i];
+        a.needsUpdate = true;
+        s.mesh.geometry.computeVertexNormals();
+        s.mesh.geometry.computeBoundingSphere();
+        this.ed.needsRender = true;
+      }, showError);
+      jobs.push(p);
+    }
+    this.sidesPending = Promise.all(jobs).then(() => undefined);
+  }
+
+  /** A built-in demonstration: the rest pose and the rest cage turned 120° about the vertical axis, 2 s apart, side by side. */
+  turnDemo(): void {
+    const m = this.model;
+    if (!m || !this.library) return;
+    const rest = m.rest;
+    const c = [0, 1, 2].map((k) => {
+      let s = 0;
+      for (let i = k; i < rest.length; i += 3) s += rest[i];
+      return s / (rest.length / 3);
+    });
+    const a = (2 * Math.PI) / 3;
+    const turned = Float64Array.from(rest);
+    for (let i = 0; i < rest.length; i += 3) {
+      const x = rest[i] - c[0];
+      const z = rest[i + 2] - c[2];
+      turned[i] = c[0] + Math.cos(a) * x + Math.sin(a) * z;
+      turned[i + 2] = c[2] - Math.sin(a) * x + Math.cos(a) * z;
+    }
+    const r = this.library.save('rest', rest);
+    const t = this.library.save('turn 120°', turned);
+    this.library.keys = [];
+    this.library.addKey(0, r);
+    this.library.addKey(2, t);
+    this.library.interpolation = 'similarity';
+    this.changed();
+    this.setCompare(true);
+    this.seek(1);
+    notice('At 1 s the cage is halfway through a 120° turn: linear interpolation shrinks it, similarity keeps its size.', 8000);
+  }
+
+  // --- export ---------------------------------------------------------------------------------
+
+  /**
+   * Bakes every frame (k / fps over the keys' span) with the editor's deformer pool (its workers
+   * deform; the page only interpolates the cages and assembles the file), with progress and cancel.
+   */
+  async exportAnimation(kind: 'glb' | 'obj'): Promise<Uint8Array | null> {
+    const m = this.model;
+    const lib = this.library;
+    const anim = this.anim;
+    if (!m || !lib || !anim) return null;
+    if (lib.keys.length < 1) {
+      notice('Key a pose first (Poses & animation → Timeline).', 4000);
+      return null;
+    }
+    const pool = this.ed.precompute.get(this.ed.method);
+    if (!pool) {
+      notice('The deformer is still being computed; export when it is ready.', 4000);
+      return null;
+    }
+    this.pause();
+    const [a, b] = lib.span;
+    const times = frameTimes(a, b, lib.fps);
+    const abort = new AbortController();
+    this.exporting = abort;
+    const params = { ...this.ed.params };
+    ui.progress.hidden = false;
+    const frames: Float64Array[] = [];
+    try {
+      for (let k = 0; k < times.length; k++) {
+        if (abort.signal.aborted) {
+          notice('Export cancelled.', 3000);
+          return null;
+        }
+        ui.progressBar.value = k / times.length;
+        ui.progressText.textContent = `exporting the animation: frame ${k + 1} / ${times.length}`;
+        const pos = await pool.deform(anim.at(times[k]), params);
+        frames.push(toUp(pos, m.up));
+      }
+      if (abort.signal.aborted) return null;
+      const name = m.title.replace(/\.[a-z0-9]+$/i, '');
+      let file: Uint8Array;
+      if (kind === 'glb') {
+        file = writeGlb({ positions: toUp(m.mesh.positions, m.up), triangles: m.mesh.faces, frames, times, name });
+        download(`${name}-animation.glb`, new Blob([file as BlobPart], { type: 'model/gltf-binary' }));
+      } else {
+        file = tar(frames.map((p, k) => ({ name: `frame_${String(k).padStart(4, '0')}.obj`, text: writeMeshObj(m.mesh, p, (d, q) => writeObj(d, q), m.title) })));
+        download(`${name}-frames.tar`, new Blob([file as BlobPart], { type: 'application/x-tar' }));
+      }
+      return file;
+    } finally {
+      if (this.exporting === abort) this.exporting = null;
+      if (!this.ed.precompute.busy) ui.progress.hidden = true;
+    }
+  }
+}
