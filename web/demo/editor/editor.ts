@@ -23,6 +23,7 @@ import { Precompute } from './precompute.ts';
 import { startEditor } from './startup.ts';
 import { applyDelta, cageDelta, saveLocal, storeModel, urlFor } from './state.ts';
 import type { EditorParams, EditorState } from './state.ts';
+import type { Animation } from './timeline.ts';
 
 const DEFAULT_STATE: EditorState = {
   model: 'bar',
@@ -42,6 +43,8 @@ export class Editor {
   readonly precompute: Precompute;
   readonly edit: CageEdit;
   panel: Panel | null = null;
+  /** The pose library and timeline (timeline.ts), made with the panel. */
+  anim: Animation | null = null;
 
   models: ModelInfo[] = [];
   model: Model | null = null;
@@ -89,6 +92,7 @@ export class Editor {
       params: { ...this.params },
       cage: this.model && !this.edit.active ? cageDelta(this.model.rest, this.cagePos) : [],
       camera: [c.x, c.y, c.z, t.x, t.y, t.z],
+      anim: this.anim?.state() ?? null,
     };
   }
 
@@ -143,6 +147,7 @@ export class Editor {
     this.viewB?.setModel(meshGeometry(model.mesh), cageArrays);
     this.updateCageHelpers();
     this.edit.checkPose();
+    this.anim?.modelChanged(model, state?.anim);
     fitCamera(this, state?.camera ?? null);
     this.panel?.showModel();
     updateLabels(this);

@@ -5,6 +5,7 @@ import { loadBuiltin, loadModelIndex, restoreModel } from './models.ts';
 import type { Model } from './models.ts';
 import { notice, showError } from './page.ts';
 import { Panel } from './panel.ts';
+import { Animation } from './timeline.ts';
 import { decodeState, loadLocal, loadStoredModel, stateFromUrl } from './state.ts';
 import type { EditorState } from './state.ts';
 
@@ -40,6 +41,7 @@ export async function startEditor(ed: Editor, defaults: EditorState): Promise<vo
   ed.method = state.method;
   ed.compare = state.compare;
   ed.panel = new Panel(ed);
+  ed.anim = new Animation(ed, ed.panel.gui);
   if (custom) {
     await ed.setModel(custom, state);
   } else {

@@ -3,6 +3,8 @@
 // model kept in IndexedDB.
 import type { Bulging, Method } from '../../src/index.ts';
 import type { CageSource, UpAxis } from './models.ts';
+import { decodeAnim } from './poselib.ts';
+import type { AnimState } from './poselib.ts';
 
 export interface EditorParams {
   nu: number;
@@ -22,6 +24,8 @@ export interface EditorState {
   cage: [number, number, number, number][];
   /** Camera position and target. */
   camera: [number, number, number, number, number, number] | null;
+  /** The pose library and timeline keys (poselib.ts), or none. */
+  anim?: AnimState | null;
 }
 
 const VERSION = 1;
@@ -88,6 +92,7 @@ export function decodeState(text: string, fallback: EditorState): EditorState {
     },
     cage: Array.isArray(o.cage) ? o.cage.filter((e) => Array.isArray(e) && e.length === 4 && e.every((x) => typeof x === 'number' && Number.isFinite(x))) : [],
     camera: Array.isArray(o.camera) && o.camera.length === 6 && o.camera.every((x) => Number.isFinite(x)) ? (o.camera as EditorState['camera']) : null,
+    anim: decodeAnim(o.anim),
   };
 }
 
