@@ -54,6 +54,8 @@ const SOMIGLIANA_MODES = [
   { blend: 0.5, bulging: 'none', sigma: 0 },
   { blend: 0.5, bulging: 'solid-angle', sigma: 0.6, nu: 0.1 },
   { blend: 1, bulging: 'swept-volume', sigma: 1 },
+  { blend: 0.5, rotations: 'point' },
+  { blend: 1, rotations: 'point', bulging: 'solid-angle', sigma: 0.5, nu: 0.4 },
 ];
 const CASES = [
   // [model, stride (every n-th mesh vertex), method, modes]

@@ -4,7 +4,10 @@
 // Rows are blocked by 64 points (the workgroup size): number j of point 64 b + l sits at
 // (b · rowLength + j) · 64 + l, so the 64 threads of a workgroup read adjacent words. The
 // coefficients are `width` numbers per stored number in logical row order: the right-hand side
-// (`dim`), then with the solve `M(x)` column-major (`dim²`), zero past `mLength`.
+// (`dim`), then with the solve `M(x)` column-major (`dim²`), zero past `mLength`; with point
+// rotations (docs/math.md#point-rotations) the face sums (`dim`, read from `mLength` on), the
+// Cayley coordinates (1 in 2D, 3 in 3D) and the `dim³` numbers of the `Z_ab` (read before it).
+// `frame.info`: row length, mLength, mode (0 plain, 1 solve, 2 point rotations), width.
 
 /** Points per workgroup, and per block of the stored rows. */
 export const BLOCK = 64;
@@ -50,6 +53,45 @@ fn deform(@builtin(workgroup_id) wg: vec3u, @builtin(local_invocation_index) lan
       total += s;
     }
     p = mat3x3f(frame.post0.xyz, frame.post1.xyz, frame.post2.xyz) * total;
+  } else if (frame.info.z == 2u) {
+    var cv = vec3f(0.0);
+    var z = array<vec3f, 9>();
+    for (var j0 = 0u; j0 < mlen; j0 += ${PARTIAL}u) {
+      var sc = vec3f(0.0);
+      var sz = array<vec3f, 9>();
+      let j1 = min(j0 + ${PARTIAL}u, mlen);
+      for (var j = j0; j < j1; j++) {
+        let x = rows[at + j * ${BLOCK}u];
+        let k = j * w;
+        sc += x * rhs3(k + 3u);
+        for (var q = 0u; q < 9u; q++) { sz[q] += x * rhs3(k + 6u + 3u * q); }
+      }
+      cv += sc;
+      for (var q = 0u; q < 9u; q++) { z[q] += sz[q]; }
+    }
+    var f = vec3f(0.0);
+    for (var j0 = mlen; j0 < n; j0 += ${PARTIAL}u) {
+      var s = vec3f(0.0);
+      let j1 = min(j0 + ${PARTIAL}u, n);
+      for (var j = j0; j < j1; j++) { s += rows[at + j * ${BLOCK}u] * rhs3(j * w); }
+      f += s;
+    }
+    // S = cay⁻¹(c): the rotation of the unit quaternion normalize(c, 1).
+    let qn = normalize(vec4f(cv, 1.0));
+    let qx = qn.x;
+    let qy = qn.y;
+    let qz = qn.z;
+    let qw = qn.w;
+    let S = mat3x3f(
+      vec3f(1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy + qw * qz), 2.0 * (qx * qz - qw * qy)),
+      vec3f(2.0 * (qx * qy - qw * qz), 1.0 - 2.0 * (qx * qx + qz * qz), 2.0 * (qy * qz + qw * qx)),
+      vec3f(2.0 * (qx * qz + qw * qy), 2.0 * (qy * qz - qw * qx), 1.0 - 2.0 * (qx * qx + qy * qy)),
+    );
+    var v = vec3f(0.0);
+    for (var a = 0u; a < 3u; a++) {
+      for (var b = 0u; b < 3u; b++) { v += S[b][a] * z[3u * a + b]; }
+    }
+    p = mat3x3f(frame.post0.xyz, frame.post1.xyz, frame.post2.xyz) * (S * (v + f));
   } else {
     var r = vec3f(0.0);
     var a = vec3f(0.0);
@@ -114,6 +156,39 @@ fn deform(@builtin(workgroup_id) wg: vec3u, @builtin(local_invocation_index) lan
       total += s;
     }
     p = mat2x2f(frame.post0.xy, frame.post1.xy) * total;
+  } else if (frame.info.z == 2u) {
+    var t = 0.0;
+    var z = array<vec2f, 4>();
+    for (var j0 = 0u; j0 < mlen; j0 += ${PARTIAL}u) {
+      var st = 0.0;
+      var sz = array<vec2f, 4>();
+      let j1 = min(j0 + ${PARTIAL}u, mlen);
+      for (var j = j0; j < j1; j++) {
+        let x = rows[at + j * ${BLOCK}u];
+        let k = j * w;
+        st += x * coef[k + 2u];
+        for (var q = 0u; q < 4u; q++) { sz[q] += x * rhs2(k + 3u + 2u * q); }
+      }
+      t += st;
+      for (var q = 0u; q < 4u; q++) { z[q] += sz[q]; }
+    }
+    var f = vec2f(0.0);
+    for (var j0 = mlen; j0 < n; j0 += ${PARTIAL}u) {
+      var s = vec2f(0.0);
+      let j1 = min(j0 + ${PARTIAL}u, n);
+      for (var j = j0; j < j1; j++) { s += rows[at + j * ${BLOCK}u] * rhs2(j * w); }
+      f += s;
+    }
+    // S = cay⁻¹(t): the rotation by 2 atan t.
+    let d = 1.0 + t * t;
+    let c = (1.0 - t * t) / d;
+    let sn = 2.0 * t / d;
+    let S = mat2x2f(vec2f(c, sn), vec2f(-sn, c));
+    var v = vec2f(0.0);
+    for (var a = 0u; a < 2u; a++) {
+      for (var b = 0u; b < 2u; b++) { v += S[b][a] * z[2u * a + b]; }
+    }
+    p = mat2x2f(frame.post0.xy, frame.post1.xy) * (S * (v + f));
   } else {
     var r = vec2f(0.0);
     var a = vec2f(0.0);

@@ -4,7 +4,8 @@
  * coefficients (a few kB) and runs a compute pass that writes the deformed positions (and the
  * vertex normals of the deformed mesh) into GPU buffers. Every method and mode of the CPU
  * deformer: Somigliana at blend 0 and blend > 0 (the per-point `M(x)` and its solve on the GPU),
- * every bulging mode, Green and MVC, in 2D and 3D. The GPU computes in f32.
+ * every bulging mode and both rotation modes, Green and MVC, in 2D and 3D. The GPU computes in
+ * f32.
  *
  * ```ts
  * await init();
@@ -19,7 +20,7 @@
  */
 import { RawCoordinates, gpuFrame, type RawGpuFrame } from '../pkg/somigliana_core.js';
 import { Cage } from './cage.js';
-import { BULGING_CODE, METHOD_CODE, type Method } from './codes.generated.js';
+import { BULGING_CODE, METHOD_CODE, ROTATIONS_CODE, type Method } from './codes.generated.js';
 import { CageDeformer, DEFAULT_PARAMS, type DeformParams, type PrecomputeOptions } from './deformer.js';
 import { SomiglianaError, guard } from './errors.js';
 import { DeformerPool, type PoolOptions } from './pool.js';
@@ -330,7 +331,8 @@ export class GPUDeformer {
     const S = USAGE.STORAGE;
     const D = USAGE.COPY_DST;
     const n = this.rowLength;
-    const width = this.dim + this.dim * this.dim;
+    // The widest coefficients: point rotations, d + (1 or 3) + d³ per stored number.
+    const width = this.dim === 3 ? 33 : 11;
     this.frameBuffer = this.buffer(FRAME_BYTES, USAGE.UNIFORM | D, 'frame');
     this.coefBuffer = this.buffer(n * width * 4, S | D, 'coefficients');
     this.positionBuffer = this.buffer(this.count * this.dim * 4, S | D | USAGE.COPY_SRC | USAGE.VERTEX, 'positions');
@@ -416,10 +418,14 @@ export class GPUDeformer {
       throw new SomiglianaError('bad-argument', `${component}: unknown bulging mode '${p.bulging}'; expected none, solid-angle or swept-volume`);
     }
     const b = BULGING_CODE[p.bulging];
+    if (!Object.hasOwn(ROTATIONS_CODE, p.rotations)) {
+      throw new SomiglianaError('bad-argument', `${component}: unknown rotations mode '${p.rotations}'; expected vertex or point`);
+    }
+    const r = ROTATIONS_CODE[p.rotations];
     const def = Float64Array.from(deformedCage);
-    if (src.kind === 'coords') return guard(component, () => src.raw.gpuFrame(def, p.nu, p.blend, b, p.sigma));
+    if (src.kind === 'coords') return guard(component, () => src.raw.gpuFrame(def, p.nu, p.blend, b, p.sigma, r));
     const cage = src.cage.live(component);
-    return guard(component, () => gpuFrame(cage, src.method, def, p.nu, p.blend, b, p.sigma));
+    return guard(component, () => gpuFrame(cage, src.method, def, p.nu, p.blend, b, p.sigma, r));
   }
 
   /** Writes the frame's coefficients and encodes its compute pass (not yet submitted). */
@@ -432,7 +438,7 @@ export class GPUDeformer {
     let post: Float64Array;
     try {
       coef = f.coefficients();
-      info = new Uint32Array([f.rowLength, f.mLength, f.solve ? 1 : 0, f.width]);
+      info = new Uint32Array([f.rowLength, f.mLength, f.mode, f.width]);
       center = Float64Array.from(f.center());
       post = Float64Array.from(f.post());
     } finally {

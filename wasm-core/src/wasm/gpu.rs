@@ -1,12 +1,14 @@
 //! What a GPU deformer (web/src/gpu) needs across the boundary: the stored rows in logical
 //! order, blocked for the compute shader, and one pose's dense coefficients in logical row
-//! order with what finishes a point (docs/math.md#step-7-per-point, #storage-order). No math
-//! here beyond reordering: the coefficients are the engine's dense ones, built for f64
-//! storage (where every method and dimension has the dense kernel), rounded to f32.
+//! order with what finishes a point (docs/math.md#step-7-per-point, #point-rotations,
+//! #storage-order). No math here beyond reordering: the coefficients are the engine's dense
+//! ones (the dense or the point-rotation kernel), built for f64 storage (where every method
+//! and dimension has a dense kernel), rounded to f32.
 
 use super::{js_err, params_of, RawCage, RawCoordinates};
 use crate::cage::AnyCage;
 use crate::deform::step7::{Columns, Dense, Kernel};
+use crate::deform::Rotations;
 use crate::engine::build_coefficients;
 use crate::error::Error;
 use crate::layout::{row_order, Layout, Precision};
@@ -19,7 +21,7 @@ pub const GPU_BLOCK: usize = 64;
 
 /// One pose's coefficients for the GPU: `width` numbers per stored number, row-major in the
 /// logical order of the row (`coefficients[j * width + c]`), plus the centroid, the rotation
-/// that finishes a point without the solve, and whether the point solves `M(x)`.
+/// that finishes a point, and how a point is finished (`mode`).
 #[wasm_bindgen]
 pub struct RawGpuFrame {
     coefficients: Vec<f32>,
@@ -28,6 +30,7 @@ pub struct RawGpuFrame {
     row_len: usize,
     dim: usize,
     solve: bool,
+    mode: u32,
     center: [f64; 3],
     post: [f64; 9],
 }
@@ -63,6 +66,14 @@ impl RawGpuFrame {
     pub fn solve(&self) -> bool {
         self.solve
     }
+    /// How a point is finished: 0 `post · rhs + center`; 1 the solve of `M(x)`; 2 point
+    /// rotations (columns: `dim` face sums over the numbers from `mLength` on, then the Cayley
+    /// coordinates (1 in 2D, 3 in 3D) and the `dim³` numbers of the `Z_ab` over the numbers
+    /// before it; the point is `post · S (Σ S_ab Z_ab + F) + center` with `S = cay⁻¹(c)`).
+    #[wasm_bindgen(getter)]
+    pub fn mode(&self) -> u32 {
+        self.mode
+    }
     /// The deformed cage's centroid, added to every point (3 numbers; z = 0 in 2D).
     pub fn center(&self) -> Vec<f64> {
         self.center.to_vec()
@@ -73,11 +84,14 @@ impl RawGpuFrame {
     }
 }
 
-fn gpu_frame_of(cage: &AnyCage, method: Method, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64) -> Result<RawGpuFrame, Error> {
-    let p = params_of(nu, blend, bulging, sigma)?;
+#[allow(clippy::too_many_arguments)]
+fn gpu_frame_of(cage: &AnyCage, method: Method, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64, rotations: Option<u32>) -> Result<RawGpuFrame, Error> {
+    let mut p = params_of(nu, blend, bulging, sigma)?;
+    p.rotations = Rotations::from_code(rotations.unwrap_or(0))?;
     let pc = build_coefficients(cage, method, Precision::F64, deformed, &p)?;
-    let (dense, cm) = match &pc.kernel {
-        Kernel::Dense(d @ Dense { columns: Columns::F64(c), .. }) => (d, c),
+    let (dense, cm, mode) = match &pc.kernel {
+        Kernel::Dense(d @ Dense { columns: Columns::F64(c), .. }) => (d, c, pc.solve as u32),
+        Kernel::PointRotation(d @ Dense { columns: Columns::F64(c), .. }) => (d, c, 2),
         _ => return Err(Error::BadArgument { message: "these parameters have no dense coefficients, which the GPU kernel needs".into() }),
     };
     let (n, w) = (pc.row_len, dense.width);
@@ -88,15 +102,16 @@ fn gpu_frame_of(cage: &AnyCage, method: Method, deformed: &[f64], nu: f64, blend
             coefficients[j * w + c] = cm[c * n + pj as usize] as f32;
         }
     }
-    Ok(RawGpuFrame { coefficients, width: w, m_len: dense.m_len, row_len: n, dim: pc.dim, solve: pc.solve, center: pc.center, post: pc.post })
+    Ok(RawGpuFrame { coefficients, width: w, m_len: dense.m_len, row_len: n, dim: pc.dim, solve: pc.solve, mode, center: pc.center, post: pc.post })
 }
 
 /// One pose's coefficients for the GPU, for rows of `method` on `cage` (`bulging`: a
-/// `Bulging` code, as `RawCoordinates::frame`).
+/// `Bulging` code, `rotations` a `Rotations` code, as `RawCoordinates::frame`).
+#[allow(clippy::too_many_arguments)]
 #[wasm_bindgen(js_name = gpuFrame)]
-pub fn gpu_frame(cage: &RawCage, method: u32, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64) -> Result<RawGpuFrame, JsError> {
+pub fn gpu_frame(cage: &RawCage, method: u32, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64, rotations: Option<u32>) -> Result<RawGpuFrame, JsError> {
     let m = Method::from_code(method).map_err(js_err)?;
-    gpu_frame_of(&cage.cage, m, deformed, nu, blend, bulging, sigma).map_err(js_err)
+    gpu_frame_of(&cage.cage, m, deformed, nu, blend, bulging, sigma, rotations).map_err(js_err)
 }
 
 #[wasm_bindgen]
@@ -109,8 +124,8 @@ impl RawCoordinates {
 
     /// One pose's coefficients for the GPU, for these coordinates' cage and method.
     #[wasm_bindgen(js_name = gpuFrame)]
-    pub fn gpu_frame(&self, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64) -> Result<RawGpuFrame, JsError> {
-        gpu_frame_of(&self.cage, self.coords.layout.method, deformed, nu, blend, bulging, sigma).map_err(js_err)
+    pub fn gpu_frame(&self, deformed: &[f64], nu: f64, blend: f64, bulging: u32, sigma: f64, rotations: Option<u32>) -> Result<RawGpuFrame, JsError> {
+        gpu_frame_of(&self.cage, self.coords.layout.method, deformed, nu, blend, bulging, sigma, rotations).map_err(js_err)
     }
 
     /// Copies the rows of points `[first, first + count)` (0-based in this shard; `first` a
