@@ -14,7 +14,6 @@ mod common;
 mod prop_support;
 
 use common::shapes3::{bar_cage, cube, icosphere};
-use common::{flat2, flat3};
 use glam::{DMat2, DMat3, DQuat, DVec2, DVec3};
 use prop_support::check;
 use prop_support::geometry::*;
