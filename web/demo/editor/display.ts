@@ -130,5 +130,5 @@ export function updateHud(ed: Editor, fps: number): void {
   ui.hud.textContent =
     `${METHOD_NAMES[ed.method]}${ed.compare ? ` | ${METHOD_NAMES[ed.compare]}` : ''} · deform ${ed.deformMs.toFixed(1)} ms · ${fps} fps\n` +
     `${m.title}: ${(m.mesh.positions.length / 3).toLocaleString('en')} vertices, ${(m.mesh.faces.length / 3).toLocaleString('en')} faces · ` +
-    `cage ${ed.edit.active ? `${ed.cagePos.length / 3} vertices (editing)` : `${m.rest.length / 3} vertices`} · coordinates ${(ed.precompute.ms / 1000).toFixed(2)} s on ${pool?.workers ?? 0} workers`;
+    `cage ${ed.edit.active ? `${ed.cagePos.length / 3} vertices (editing)` : `${m.rest.length / 3} vertices`} · coordinates ${(ed.precompute.ms / 1000).toFixed(2)} s on ${pool?.workers ?? 0} workers${ed.precompute.backend ? ` · deforms on ${ed.precompute.backend}` : ''}`;
 }

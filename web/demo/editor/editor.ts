@@ -242,7 +242,7 @@ export class Editor {
     const cage = Float64Array.from(this.cagePos);
     const params = { ...this.params };
     const t0 = performance.now();
-    Promise.all([a.deform(cage, params), b && this.viewB ? b.deform(cage, params) : Promise.resolve(null)])
+    Promise.all([this.precompute.deformer(this.method, a).deform(cage, params), b && this.viewB && this.compare ? this.precompute.deformer(this.compare, b).deform(cage, params) : Promise.resolve(null)])
       .then(([pa, pb]) => {
         if (gen !== this.precompute.generation) return;
         this.viewA.target?.apply(pa);

@@ -3,6 +3,8 @@
 import { SomiglianaError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import { DeformerPool } from '../../src/pool.ts';
+import { GPUDeformer, requestGPUDevice } from '../../src/gpu.ts';
+import type { DeformParams } from '../../src/index.ts';
 import type { Model } from './models.ts';
 import { ui } from './page.ts';
 import { CoordCache, cachedPool } from './coordcache.ts';
@@ -18,6 +20,11 @@ export class Precompute {
   /** Wall time of the last finished precompute. */
   ms = 0;
   private pools = new Map<Method, DeformerPool>();
+  /** Each pool's coordinates on the GPU (somigliana/gpu), when WebGPU has an adapter. */
+  private gpus = new Map<Method, GPUDeformer>();
+  private device: Promise<{ device: GPUDevice; adapterName: string } | string> | null = null;
+  /** Where the deformations run, for the status line: "GPU (adapter)" or "CPU, N workers: reason". */
+  backend = '';
   private jobs = new Map<Method, Promise<DeformerPool>>();
   private queue: Promise<unknown> = Promise.resolve();
   private abort: AbortController | null = null;
@@ -44,7 +51,33 @@ export class Precompute {
     this.abort?.abort();
     for (const p of this.pools.values()) p.dispose();
     this.pools.clear();
+    for (const g of this.gpus.values()) g.dispose();
+    this.gpus.clear();
     this.jobs.clear();
+  }
+
+  /** What deforms for `method`: its GPU deformer when there is one, else its pool. */
+  deformer(method: Method, pool: DeformerPool): { deform(cage: ArrayLike<number>, params: DeformParams): Promise<Float32Array> } {
+    return this.gpus.get(method) ?? pool;
+  }
+
+  /** Uploads a finished pool's coordinates to the GPU where WebGPU has an adapter (one device
+   * for the page); else says why the CPU deforms. */
+  private async toGpu(model: Model, method: Method, pool: DeformerPool, gen: number): Promise<void> {
+    const cpu = (why: string): string => (this.backend = `CPU, ${pool.workers} worker${pool.workers === 1 ? '' : 's'}: ${why}`);
+    if (!navigator.gpu) return void cpu('WebGPU is not available (no navigator.gpu)');
+    this.device ??= requestGPUDevice().catch((e: Error) => e.message.replace(/^requestGPUDevice: /, ''));
+    const dev = await this.device;
+    if (typeof dev === 'string') return void cpu(dev);
+    try {
+      const g = await GPUDeformer.fromPool(pool, model.cage, { ...dev, destroyDevice: false });
+      if (gen !== this.generation || this.pools.get(method) !== pool) return g.dispose();
+      this.gpus.set(method, g);
+      this.backend = `GPU (${g.adapterName})`;
+    } catch (e) {
+      cpu((e as Error).message);
+    }
+    this.changed();
   }
 
   /** The pool of `method` for `model`, computing it (one precompute at a time) if needed. */
@@ -80,6 +113,7 @@ export class Precompute {
         }
         this.ms = performance.now() - t0;
         this.pools.set(method, pool);
+        void this.toGpu(model, method, pool, gen);
         return pool;
       } finally {
         this.running--;
