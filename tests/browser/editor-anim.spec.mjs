@@ -3,8 +3,8 @@
 // and dragged in time; at a scrubbed time the cage is the library's CageAnimation and the mesh
 // is the library's deformation of it (Node, same precision) for each interpolation; play and
 // pause; the three interpolations side by side; the library file round trip; the GLB export
-// (Khronos validator, one morph target per frame); the autosave and the share link keep the
-// library. One serial story on one page.
+// (Khronos validator, one morph target per frame), the OBJ sequence (tar) and a cancelled export;
+// the autosave and the share link keep the library. One serial story on one page.
 import { test } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -258,6 +258,24 @@ test('editor: the GLB export is valid and has one morph target per frame', async
   const diff = maxDiff(objVertices(entries[k].text), want.mesh);
   assert(diff <= 1e-5 * diameter, `frame ${k} of the OBJ sequence differs from the library's by ${diff}`);
   await noErrors('export');
+});
+
+test('editor: cancelling the export stops it with no download', async () => {
+  let downloads = 0;
+  const count = () => downloads++;
+  page.on('download', count);
+  try {
+    await button('export animation (GLB)').click();
+    await page.waitForFunction(() => /exporting the animation: frame \d+/.test(document.getElementById('progress-text').textContent), null, { timeout: 20_000 });
+    await page.locator('#progress-cancel').click();
+    await page.locator('#notice').filter({ hasText: 'Export cancelled.' }).waitFor({ timeout: 20_000 });
+    await settle();
+    assert(downloads === 0, 'a cancelled export still downloaded a file');
+    assert(await page.locator('#progress').isHidden(), 'the progress panel stays after the cancel');
+  } finally {
+    page.off('download', count);
+  }
+  await noErrors('cancel');
 });
 
 test('editor: the autosave and the share link keep the library', async () => {
