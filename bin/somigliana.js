@@ -49,6 +49,7 @@ animate interpolates the cages of keys.json, {"keys": [{"time": 0, "cage": "rest
   its order), at t = k / fps from the first key's time to the last's inclusive, deforms the mesh
   by every frame's cage with one precompute, and writes FOLDER/frame_0000.obj, frame_0001.obj, …
   or one GLB (one morph target per frame, its weights animated by a LINEAR sampler).
+  Defaults: fps 30, interpolation linear.
   linear and smooth (a Catmull-Rom cubic) interpolate the vertex positions through the keys;
   similarity takes out each key's best-fit similarity and interpolates its log scale and
   centroid linearly, its rotation by slerp and the rest (in the rest frame) linearly.`;
