@@ -15,7 +15,7 @@ describe('API reference (typedoc)', () => {
     const r = spawnSync(process.execPath, [join(root, 'scripts', 'docs.mjs'), '--treatWarningsAsErrors'], { cwd: root, encoding: 'utf8' });
     expect(r.status, `${r.stdout}\n${r.stderr}`).toBe(0);
     const classes = readdirSync(join(root, 'docs', 'api', 'classes')).join(' ');
-    for (const name of ['Cage', 'CageDeformer', 'SomiglianaDeformer3D', 'GreenDeformer2D', 'MVCDeformer3D', 'CageError', 'DeformerPool', 'CageMeshDeformer']) {
+    for (const name of ['Cage', 'CageDeformer', 'SomiglianaDeformer3D', 'GreenDeformer2D', 'MVCDeformer3D', 'CageError', 'DeformerPool', 'CageMeshDeformer', 'GPUDeformer']) {
       expect(classes, `no page for ${name}`).toMatch(new RegExp(`\\b${name}\\.html`));
     }
     const page = readFileSync(join(root, 'docs', 'api', 'classes', readdirSync(join(root, 'docs', 'api', 'classes')).find((f) => /\.CageDeformer\.html$|^CageDeformer\.html$/.test(f))!), 'utf8');
