@@ -369,6 +369,17 @@ impl Cage3 {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// [`Cage3::contains`] for many points: the face normals computed once, and each point's
+    /// vertex distances once instead of once per face (the same numbers in the same order, so
+    /// the same answers).
+    pub fn inside_test(&self) -> InsideTest<'_> {
+        let normals = self.faces.iter().map(|&[a, b, c]| {
+            let n = (self.verts[b] - self.verts[a]).cross(self.verts[c] - self.verts[a]);
+            (n, n.length())
+        });
+        InsideTest { cage: self, normals: normals.collect(), r: vec![DVec3::ZERO; self.len()], l: vec![0.0; self.len()] }
+    }
+
     /// Is `x` strictly inside: finite, winding number above ½, and farther than
     /// `1e-12 × diameter` from the surface?
     pub fn contains(&self, x: DVec3) -> bool {
@@ -394,5 +405,49 @@ impl Cage3 {
             return Err(CageError::VertexCountMismatch { expected: self.len(), got: v.len() });
         }
         Ok(v)
+    }
+}
+
+/// [`Cage3::contains`] prepared for many points ([`Cage3::inside_test`]).
+pub struct InsideTest<'a> {
+    cage: &'a Cage3,
+    /// Per face: `(b − a) × (c − a)` and its length.
+    normals: Vec<(DVec3, f64)>,
+    /// Scratch: the current point's vectors to the vertices and their lengths.
+    r: Vec<DVec3>,
+    l: Vec<f64>,
+}
+
+impl InsideTest<'_> {
+    /// Same as [`Cage3::contains`]`(x)`.
+    pub fn contains(&mut self, x: DVec3) -> bool {
+        if !x.is_finite() {
+            return false;
+        }
+        let c = self.cage;
+        for (i, v) in c.verts.iter().enumerate() {
+            self.r[i] = *v - x;
+            self.l[i] = self.r[i].length();
+        }
+        let (r, l) = (&self.r, &self.l);
+        // solid_angle of each face, from the shared vertex vectors.
+        let w: f64 = c
+            .faces
+            .iter()
+            .map(|&[a, b, cc]| {
+                let (r0, r1, r2) = (r[a], r[b], r[cc]);
+                let det = r0.dot(r1.cross(r2));
+                let den = l[a] * l[b] * l[cc] + r0.dot(r1) * l[cc] + r1.dot(r2) * l[a] + r2.dot(r0) * l[b];
+                2.0 * det.atan2(den)
+            })
+            .sum();
+        if w / (4.0 * PI) <= 0.5 {
+            return false;
+        }
+        let eps = 1e-12 * c.diameter;
+        c.faces.iter().zip(&self.normals).all(|(&[a, b, cc], &(n, nl))| {
+            let (pa, pb, pc) = (c.verts[a], c.verts[b], c.verts[cc]);
+            n.dot(x - pa).abs() > eps * nl || point_triangle_distance(x, pa, pb, pc) > eps
+        })
     }
 }

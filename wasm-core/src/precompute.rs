@@ -57,8 +57,16 @@ pub fn check_points(cage: &AnyCage, method: Method, points: &[f64], offset: usiz
         let total = points.len() / d;
         let mut first = Vec::new();
         let mut count = 0;
+        let mut inside3 = match cage {
+            AnyCage::D3(c) => Some(c.inside_test()),
+            AnyCage::D2(_) => None,
+        };
         for (i, p) in points.chunks_exact(d).enumerate() {
-            if !cage.contains(p) {
+            let inside = match &mut inside3 {
+                Some(t) => t.contains(DVec3::new(p[0], p[1], p[2])),
+                None => cage.contains(p),
+            };
+            if !inside {
                 count += 1;
                 if first.len() < 10 {
                     first.push(offset + i);

@@ -365,3 +365,35 @@ fn winding_number_and_contains_special_points() {
 }
 
 // Random points for boundary_distance and farther_than: prop_cage.rs.
+
+/// The prepared inside test of bulk point checks answers as `contains` point by point: random
+/// points in and around the cages, points just inside and just outside faces, on faces, edges
+/// and vertices, and non-finite points.
+#[test]
+fn inside_test_answers_as_contains() {
+    let mut rng = SplitMix64(0x1b1d);
+    for cage in [cube(DVec3::ZERO, DVec3::ONE), icosphere(2), l_block(2)] {
+        let (lo, hi) = common::bounds3(&cage.verts);
+        let pad = (hi - lo) * 0.2;
+        let mut pts: Vec<DVec3> = (0..400).map(|_| rng.vec_in(lo - pad, hi + pad)).collect();
+        for delta in [1e-3, 1e-9, 1e-13, 0.0, -1e-13, -1e-9, -1e-3] {
+            for _ in 0..40 {
+                let k = rng.index(cage.face_count());
+                let [a, b, c] = cage.faces[k].map(|i| cage.verts[i]);
+                let [u, v, w] = rng.bary();
+                let n = (b - a).cross(c - a).normalize();
+                pts.push(a * u + b * v + c * w - n * (delta * face_size(&cage, k)));
+            }
+        }
+        pts.extend(cage.verts.iter().copied());
+        pts.extend([DVec3::NAN, DVec3::INFINITY, DVec3::new(0.5, f64::NEG_INFINITY, 0.5)]);
+        let mut t = cage.inside_test();
+        let (mut inside, mut outside) = (0, 0);
+        for x in pts {
+            let want = cage.contains(x);
+            assert_eq!(t.contains(x), want, "{x:?}");
+            if want { inside += 1 } else { outside += 1 }
+        }
+        assert!(inside > 100 && outside > 100, "{inside} inside, {outside} outside");
+    }
+}
