@@ -295,6 +295,27 @@ fn self_intersecting_and_non_manifold_input() {
 }
 
 #[test]
+fn triangle_soup() {
+    // 60 random triangles (seed 7) in a box: many crossings, tunnels and cavities; the
+    // cage still meets the target, closing what is too narrow to keep.
+    let mut seed: u64 = 7;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut v, mut f) = (Vec::new(), Vec::new());
+    for t in 0..60u32 {
+        let c = [rnd() * 4.0, rnd() * 4.0, rnd() * 4.0];
+        for _ in 0..3 {
+            v.extend([c[0] + rnd() - 0.5, c[1] + rnd() - 0.5, c[2] + rnd() - 0.5]);
+        }
+        f.extend([3 * t, 3 * t + 1, 3 * t + 2]);
+    }
+    let m = (v, f);
+    check("soup", &m, &run(&m, 100), 100);
+}
+
+#[test]
 fn deterministic_bit_for_bit() {
     let m = sphere(DVec3::new(0.3, -0.2, 0.1), 1.5, 24, 36);
     let a = run(&m, 60);

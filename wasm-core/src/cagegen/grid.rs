@@ -52,16 +52,17 @@ impl Grid {
         Grid { origin, h, n, core: vec![false; total], solid: vec![false; total], bricks: Vec::new(), nb: [0; 3], parts: Vec::new() }
     }
 
-    /// A grid of cells `factor` times larger over the same origin, whose core is the cells
-    /// holding any solid cell of this one (call [`Grid::fill`] on it next).
-    pub fn coarsened(&self, factor: usize) -> Grid {
-        let n = self.n.map(|k| k.div_ceil(factor));
-        let mut g = Grid::new_raw(self.origin, self.h * factor as f64, n);
+    /// A grid of cells `factor` times larger, with `pad` more empty cells on every side, whose
+    /// core is the cells holding any solid cell of this one (call [`Grid::fill`] on it next).
+    pub fn coarsened(&self, factor: usize, pad: usize) -> Grid {
+        let n = self.n.map(|k| k.div_ceil(factor) + 2 * pad);
+        let hc = self.h * factor as f64;
+        let mut g = Grid::new_raw(self.origin - DVec3::splat(pad as f64 * hc), hc, n);
         for z in 0..self.n[2] {
             for y in 0..self.n[1] {
                 for x in 0..self.n[0] {
                     if self.solid[self.index(x, y, z)] {
-                        let i = g.index(x / factor, y / factor, z / factor);
+                        let i = g.index(x / factor + pad, y / factor + pad, z / factor + pad);
                         g.core[i] = true;
                     }
                 }

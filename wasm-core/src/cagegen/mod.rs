@@ -18,11 +18,14 @@
 //! 4. [`check`]: [`crate::cage3::Cage3::new`] must accept the result, and every mesh vertex
 //!    is shown strictly inside.
 //!
-//! The occupancy is twice as fine as the grid the surface is extracted on, and the
-//! extracted surface starts one extraction cell out from it, so that the simplification has
-//! room to cut corners. When it cannot reach the target face count (a coarse target for a
-//! detailed mesh), the surface is extracted one cell farther out and stages 2–3 repeat, a
-//! few times.
+//! The occupancy is (at least) twice as fine as the grid the surface is extracted on, and
+//! the extracted surface starts a *gap* of one extraction cell out from it, so that the
+//! simplification has room to cut corners. The gap also closes tunnels and joins parts
+//! narrower than about twice its width: it grows (1, 2, 3, 4, 6, 8 cells) while the
+//! extracted topology needs more faces than the target (8 per part, 20 more per handle), and
+//! after an attempt whose simplification could not reach the target; the extraction cells
+//! grow while the extracted surface is too large to simplify quickly. After the last
+//! collapse the vertices are pulled in as far as the constraints allow.
 //!
 //! Deterministic: the same input gives the same cage bit for bit (no dependence on hash
 //! order, no threads, ties broken by index). [`CageJob`] runs in slices, like
@@ -77,6 +80,8 @@ pub struct CageStats {
     pub dilation: usize,
     /// Gap between the occupancy and the extracted surface, in extraction cells (last attempt).
     pub gap: usize,
+    /// Extraction cells are this many occupancy cells wide (last attempt).
+    pub factor: usize,
     /// Faces of the extracted surface before simplification (last attempt).
     pub surface_faces: usize,
     /// Attempts made (the dilation grows after an attempt that cannot reach the target).
@@ -149,8 +154,19 @@ impl fmt::Display for CageGenError {
 
 impl std::error::Error for CageGenError {}
 
-/// Attempts made; each one starts the surface one coarse cell farther out.
+/// Simplification attempts at most; each one starts the surface farther out ([`next_gap`]).
 const MAX_ATTEMPTS: usize = 4;
+/// The widest gap between occupancy and extracted surface, in extraction cells.
+const MAX_GAP: usize = 8;
+
+/// The gap of the next attempt: 1, 2, 3, 4, 6, 8.
+fn next_gap(g: usize) -> usize {
+    (g + (g / 2).max(1)).min(MAX_GAP)
+}
+
+/// The coarsest extraction cells, in occupancy cells.
+const MAX_FACTOR: usize = 8;
+
 /// The largest dilation, in occupancy cells.
 const MAX_DILATION: usize = 12;
 /// The occupancy grid is this many times finer than the grid the surface is extracted on,
@@ -239,8 +255,8 @@ impl CageJob {
         let dilation = (options.offset * diag / h).round() as usize;
         // A large offset rounds the cage anyway: extract on cells of about a third of it, so
         // the surface to simplify does not grow with the offset.
-        let factor = FACTOR.max(dilation / 3);
-        let grid = Grid::new(lo, hi, h, dilation + factor * (MAX_ATTEMPTS + 3));
+        let factor = FACTOR.max(dilation / 3).min(MAX_FACTOR);
+        let grid = Grid::new(lo, hi, h, dilation + 3);
         Ok(CageJob {
             verts,
             tris,
@@ -278,9 +294,24 @@ impl CageJob {
                     self.grid.fill(self.dilation);
                     self.grid.index_solid();
                 }
-                let mut coarse = self.grid.coarsened(self.factor);
-                coarse.fill(self.gap);
-                let s = surface::extract(&coarse);
+                // Handles and parts narrower than the gap close; where the topology left
+                // cannot be simplified to the target at all, widen the gap before simplifying.
+                // A surface too large to simplify in good time (a large target on a bulky
+                // mesh) is extracted on coarser cells.
+                let budget = (80 * self.target).max(100_000);
+                let mut s;
+                loop {
+                    let mut coarse = self.grid.coarsened(self.factor, self.gap + 2);
+                    coarse.fill(self.gap);
+                    s = surface::extract(&coarse);
+                    if s.faces.len() > budget && self.factor < MAX_FACTOR {
+                        self.factor += 1;
+                    } else if self.gap < MAX_GAP && surface::min_faces(&s) as f64 > self.target as f64 {
+                        self.gap = next_gap(self.gap);
+                    } else {
+                        break;
+                    }
+                }
                 self.surface_faces = s.faces.len();
                 self.stage = Stage::Simplify(Box::new(Simplifier::new(s.verts, s.faces, &self.grid, self.target, self.diag)));
             }
@@ -288,8 +319,8 @@ impl CageJob {
                 simp.run(&self.grid, budget);
                 if simp.done {
                     let reached = simp.live_faces as f64 <= 1.2 * self.target as f64;
-                    if !reached && self.attempts < MAX_ATTEMPTS {
-                        self.gap += 1;
+                    if !reached && self.attempts < MAX_ATTEMPTS && self.gap < MAX_GAP {
+                        self.gap = next_gap(self.gap);
                         self.stage = Stage::Fill;
                     } else {
                         simp.shrink(&self.grid, self.factor as f64 * self.grid.h, 3);
@@ -316,6 +347,7 @@ impl CageJob {
                             cell: self.grid.h,
                             dilation: self.dilation,
                             gap: self.gap,
+                            factor: self.factor,
                             surface_faces: self.surface_faces,
                             attempts: self.attempts,
                         };

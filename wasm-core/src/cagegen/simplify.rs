@@ -250,6 +250,8 @@ pub struct Simplifier {
     pub target: usize,
     tol: f64,
     min_area: f64,
+    /// Queue pops so far.
+    pops: usize,
     /// Collapses made since the queue was last rebuilt.
     progress_in_round: usize,
     rounds: usize,
@@ -298,6 +300,7 @@ impl Simplifier {
             target,
             tol: 1e-7 * diag,
             min_area: 1e-10 * diag * diag,
+            pops: 0,
             progress_in_round: 0,
             rounds: 0,
             done: nf <= target,
@@ -405,6 +408,12 @@ impl Simplifier {
         let mut pops = 0;
         while !self.done && pops < budget {
             pops += 1;
+            self.pops += 1;
+            // A bound on the work: a surface that resists (every collapse blocked) stops.
+            if self.pops > 12 * self.initial_faces {
+                self.done = true;
+                break;
+            }
             let Some(c) = self.heap.pop() else {
                 // Rebuild the queue while the previous round still made progress: a
                 // collapse that failed may be possible after its neighbourhood changed.

@@ -124,3 +124,40 @@ pub fn extract(grid: &Grid) -> Surface {
     }
     Surface { verts, faces }
 }
+
+/// A rough lower bound on the faces a cage of this surface's topology can be simplified to:
+/// 8 per sphere-like component, 20 more per handle (genus from the Euler characteristic
+/// `V − E + F = 2 − 2g` of each component).
+pub fn min_faces(s: &Surface) -> usize {
+    let nv = s.verts.len();
+    let mut parent: Vec<u32> = (0..nv as u32).collect();
+    fn find(p: &mut [u32], mut i: u32) -> u32 {
+        while p[i as usize] != i {
+            p[i as usize] = p[p[i as usize] as usize];
+            i = p[i as usize];
+        }
+        i
+    }
+    for f in &s.faces {
+        for k in 1..3 {
+            let (a, b) = (find(&mut parent, f[0]), find(&mut parent, f[k]));
+            parent[a as usize] = b;
+        }
+    }
+    // Per root: V, F (E = 3F/2 on a closed surface).
+    let mut count: HashMap<u32, (i64, i64)> = HashMap::new();
+    for v in 0..nv as u32 {
+        count.entry(find(&mut parent, v)).or_default().0 += 1;
+    }
+    for f in &s.faces {
+        count.entry(find(&mut parent, f[0])).or_default().1 += 1;
+    }
+    count
+        .values()
+        .map(|&(v, f)| {
+            let chi = v - 3 * f / 2 + f;
+            let genus = ((2 - chi) / 2).max(0) as usize;
+            8 + 20 * genus
+        })
+        .sum()
+}
