@@ -142,7 +142,7 @@ cage.free();
 });
 
 describe('type-checks as a consumer', () => {
-  it('a file importing somigliana, somigliana/three, somigliana/worker and somigliana/inline passes tsc --noEmit', async () => {
+  it('a file importing somigliana, somigliana/three, somigliana/worker, somigliana/gpu and somigliana/inline passes tsc --noEmit', async () => {
     writeFileSync(
       join(app, 'consumer.ts'),
       `import { init, Cage, CageDeformer, CageError, SomiglianaError, SomiglianaDeformer2D, SomiglianaDeformer3D,
@@ -150,6 +150,7 @@ describe('type-checks as a consumer', () => {
 import type { DeformParams, Method, PrecomputeOptions } from 'somigliana';
 import { CageMeshDeformer, createCageHelper } from 'somigliana/three';
 import { DeformerPool } from 'somigliana/worker';
+import { GPUDeformer, createDeformer, type AutoDeformer } from 'somigliana/gpu';
 import * as inline from 'somigliana/inline';
 import { BufferGeometry } from 'three';
 
@@ -169,6 +170,13 @@ export async function run(geometry: BufferGeometry, signal: AbortSignal): Promis
   helper.setPositions(cage.positions);
   const pool = await DeformerPool.create(cage, target.restPositions, { workers: 2, onProgress: () => {}, signal });
   const pooled: Float32Array = await pool.deform(cage.positions, params);
+  const auto: AutoDeformer = await createDeformer(cage, target.restPositions, { workers: 2 });
+  const gpu: GPUDeformer | null = auto.gpu ?? (await GPUDeformer.fromPool(pool, cage, { indices: target.geometry.index?.array }));
+  const onGpu: Float32Array = await gpu.deform(cage.positions, params);
+  await target.deformGPU(gpu, cage.positions, params);
+  void [auto.reason, onGpu, gpu.positions];
+  gpu.dispose();
+  auto.dispose();
   pool.dispose();
   const all: CageDeformer[] = [
     CageDeformer.create(cage, [], options), d,
