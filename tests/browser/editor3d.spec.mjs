@@ -170,8 +170,8 @@ test('3d: the editor opens the default model with its cage, no console errors, H
   assert((await hook(page, () => window.__editor.model)) === 'bar', 'the default model is not bar');
   assert((await hook(page, () => window.__editor.method)) === 'somigliana', 'the default method is not somigliana');
   const hud = await page.locator('#hud').textContent();
-  assert(/deform \d+\.\d ms · \d+ fps/.test(hud ?? ''), `HUD reads '${hud}'`);
-  assert(/on \d+ workers/.test(hud ?? ''), `HUD does not name the workers: '${hud}'`);
+  assert(/Somigliana: deform \d+\.\d ms · render \d+\.\d ms · (\d+ fps|idle)/.test(hud ?? ''), `HUD reads '${hud}'`);
+  assert(/coordinates Somigliana \d+\.\d\d s on [1-9]\d* workers/.test(hud ?? ''), `HUD does not name the precompute time and workers: '${hud}'`);
   await page.screenshot({ path: join(shots, '3d-page.png') });
   rest = { sum: await checksum(), handles: await handles(), image: null };
   assert(rest.handles.length === bar.cageVertices, `${rest.handles.length} handles, the cage has ${bar.cageVertices} vertices`);
@@ -270,12 +270,7 @@ test('3d: switching the deformer (Green, mean value) changes the image; Somiglia
 
 test('3d: ν, blend, σ and bulging apply live, without a new precompute', async () => {
   let last = await checksum();
-  const steps = [
-    ['ν', '0.05'],
-    ['blend', '1'],
-    ['σ', '2'],
-  ];
-  for (const [label, value] of steps) {
+  const set = async (label, value) => {
     const input = control(page, label).locator('input').last();
     await input.fill(value);
     await input.press('Enter');
@@ -284,11 +279,17 @@ test('3d: ν, blend, σ and bulging apply live, without a new precompute', async
     const now = await checksum();
     assert(Math.abs(now - last) > 1e-5, `setting ${label} to ${value} did not change the shape (${now})`);
     last = now;
-  }
+  };
+  await set('ν', '0.05');
+  await set('blend', '1');
+  // At σ = 0 a bulging mode does nothing, and the menu says so; picking a mode sets σ = 1.
+  assert(/needs σ > 0/.test((await control(page, 'bulging').textContent()) ?? ''), 'the bulging menu does not say that it needs σ > 0');
   await control(page, 'bulging').locator('select').selectOption({ label: 'solid-angle' });
   await settle();
   const now = await checksum();
   assert(Math.abs(now - last) > 1e-5, `bulging solid-angle did not change the shape (${now})`);
+  last = now;
+  await set('σ', '2');
   await page.screenshot({ path: join(shots, '3d-page-params.png') });
 });
 

@@ -6,7 +6,7 @@ import { ui } from './page.ts';
 import { METHOD_NAMES } from './precompute.ts';
 import type { EditorState } from './state.ts';
 
-/** Frames the model (mesh and cage) from the front, above and right, or restores a saved camera (position and target). */
+/** Frames the model (mesh and cage) from the front, above and right, or restores a saved camera (position and target), reframed if the model is out of view. */
 export function fitCamera(ed: Editor, camera: EditorState['camera']): void {
   ed.gizmo.transform.setSize(0.8);
   if (!camera) return frameAll(ed, new Vector3(0.55, 0.6, 1));
@@ -16,26 +16,16 @@ export function fitCamera(ed: Editor, camera: EditorState['camera']): void {
   ed.camera.position.set(camera[0], camera[1], camera[2]);
   ed.viewA.controls.target.set(camera[3], camera[4], camera[5]);
   ed.viewA.controls.update();
+  keepInView(ed); // a camera saved on a wider screen may leave the model out of this one
 }
 
-/**
- * The camera's aspect from view A; with one view on a wide screen, the picture is shifted left
- * by half the panel's width so that the model sits in the free space beside the panel.
- */
+/** The camera's aspect from view A (the views lie beside the panel: layout.ts). */
 export function frameCamera(ed: Editor): void {
   const w = Math.max(1, ui.canvasA.clientWidth);
   const h = Math.max(1, ui.canvasA.clientHeight);
-  const shift = panelShift(ed);
   ed.camera.aspect = w / h;
-  if (shift) ed.camera.setViewOffset(w, h, shift, 0, w, h);
-  else ed.camera.clearViewOffset();
+  ed.camera.clearViewOffset();
   ed.camera.updateProjectionMatrix();
-}
-
-/** How far the picture is shifted left (CSS pixels) to keep the model beside the panel. */
-function panelShift(ed: Editor): number {
-  const gui = ed.panel?.gui;
-  return !ed.compare && ui.canvasA.clientWidth > 900 && gui ? Math.round((gui.domElement.offsetWidth + 24) / 2) : 0;
 }
 
 /** The box of flat xyz points (all of them, or the vertices `only`), grown by `into`. */
@@ -48,7 +38,7 @@ function grow(into: Box3, p: ArrayLike<number>, only?: Iterable<number>): Box3 {
 
 /**
  * Points the camera at `box` from `direction` (default: the current one) and moves it back until
- * the box's bounding sphere fits the free part of view A (beside the panel), with a margin.
+ * the box's bounding sphere fits view A, with a margin.
  */
 export function frameBox(ed: Editor, box: Box3, direction?: Vector3): void {
   if (box.isEmpty()) return;
@@ -57,7 +47,7 @@ export function frameBox(ed: Editor, box: Box3, direction?: Vector3): void {
   if (!Number.isFinite(dir.x) || dir.lengthSq() === 0) dir.set(0, 0, 1);
   const centre = box.getCenter(new Vector3());
   const radius = Math.max(box.getSize(new Vector3()).length() / 2, 1e-9);
-  const w = Math.max(1, ui.canvasA.clientWidth - 2 * panelShift(ed));
+  const w = Math.max(1, ui.canvasA.clientWidth);
   const h = Math.max(1, ui.canvasA.clientHeight);
   const halfV = (ed.camera.fov * Math.PI) / 360;
   const halfH = Math.atan(Math.tan(halfV) * (w / h));
@@ -84,13 +74,13 @@ export function frameAll(ed: Editor, direction?: Vector3): void {
   frameBox(ed, modelBox(ed), direction);
 }
 
-/** Frames the whole model when some corner of its box is out of the free part of view A. */
+/** Frames the whole model when some corner of its box is out of view A. */
 export function keepInView(ed: Editor): void {
   frameCamera(ed);
   ed.camera.updateMatrixWorld();
   const box = modelBox(ed);
   const v = new Vector3();
-  const w = ui.canvasA.clientWidth - 2 * panelShift(ed);
+  const w = ui.canvasA.clientWidth;
   for (let c = 0; c < 8; c++) {
     v.set(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z).project(ed.camera);
     const x = ((v.x + 1) / 2) * ui.canvasA.clientWidth;
@@ -122,13 +112,34 @@ export function updateLabels(ed: Editor): void {
   ui.labelA.hidden = ed.compare === null;
 }
 
-/** The status line: deformers, deformation time, frame rate, model and precompute figures. */
+const ms = (x: number | null): string => (x === null ? '—' : `${x.toFixed(1)} ms`);
+const seconds = (x: number | undefined): string => (x === undefined ? 'not computed' : `${(x / 1000).toFixed(2)} s`);
+
+/**
+ * The status line: each view's deformer and its last deformation time, the draw time of a frame
+ * and the frame rate (or "idle" when nothing was drawn in the last second), the model, and the
+ * precompute: its progress while it runs, else each deformer's time and the pool's workers.
+ */
 export function updateHud(ed: Editor, fps: number): void {
   const m = ed.model;
   if (!m) return;
-  const pool = ed.precompute.get(ed.method);
+  const pc = ed.precompute;
+  const views = [`${METHOD_NAMES[ed.method]}: deform ${ms(ed.deformMs)}`];
+  if (ed.compare) views.push(`${METHOD_NAMES[ed.compare]}: deform ${ms(ed.deformMsB)}`);
+  const drawing = fps > 0 ? `render ${ed.renderMs.toFixed(1)} ms · ${fps} fps` : `render ${ed.renderMs.toFixed(1)} ms · idle`;
+  const cage = ed.edit.active ? `${ed.cagePos.length / 3} vertices (editing)` : `${m.rest.length / 3} vertices`;
+  let coords: string;
+  const run = pc.current;
+  if (run) {
+    coords = `computing ${METHOD_NAMES[run.method]} coordinates: ${run.done.toLocaleString('en')} / ${run.n.toLocaleString('en')} points`;
+  } else {
+    const used = ed.compare && ed.compare !== ed.method ? [ed.method, ed.compare] : [ed.method];
+    const pool = pc.get(ed.method);
+    const times = used.map((k) => `${METHOD_NAMES[k]} ${seconds(pc.times.get(k))}`).join(', ');
+    coords = `coordinates ${times}${pool ? ` on ${pool.workers} workers` : ''}${pc.backend ? ` · deforms on ${pc.backend}` : ''}`;
+  }
   ui.hud.textContent =
-    `${METHOD_NAMES[ed.method]}${ed.compare ? ` | ${METHOD_NAMES[ed.compare]}` : ''} · deform ${ed.deformMs.toFixed(1)} ms · ${fps} fps\n` +
+    `${views.join(' | ')} · ${drawing}\n` +
     `${m.title}: ${(m.mesh.positions.length / 3).toLocaleString('en')} vertices, ${(m.mesh.faces.length / 3).toLocaleString('en')} faces · ` +
-    `cage ${ed.edit.active ? `${ed.cagePos.length / 3} vertices (editing)` : `${m.rest.length / 3} vertices`} · coordinates ${(ed.precompute.ms / 1000).toFixed(2)} s on ${pool?.workers ?? 0} workers${ed.precompute.backend ? ` · deforms on ${ed.precompute.backend}` : ''}`;
+    `cage ${cage} · ${coords}`;
 }

@@ -2,23 +2,25 @@
 // the deformers in use, and the frame loop that deforms at most once per frame and redraws.
 // The concerns around it live in their own modules: picking.ts (handles), gizmo.ts, panel.ts,
 // files.ts (import/export), precompute.ts (the worker pools), display.ts (camera, labels, HUD),
-// keys.ts (shortcuts).
+// keys.ts (shortcuts), undo.ts (the undo steps), tools.ts (soft selection, mirror, pivots, numeric
+// entry, hide and x-ray, influence.ts, lasso.ts), layout.ts (the views beside the panel, the dock).
 import { PerspectiveCamera, Vector3 } from 'three';
 import { DEFAULT_PARAMS, SomiglianaError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import { View } from './view.ts';
-import { fitCamera, frameCamera, updateHud, updateLabels } from './display.ts';
+import { fitCamera, frameCamera, keepInView, updateHud, updateLabels } from './display.ts';
 import { bindImport } from './files.ts';
 import { bindKeys } from './keys.ts';
 import { Gizmo } from './gizmo.ts';
 import type { GizmoMode } from './gizmo.ts';
-import { History } from './history.ts';
+import { saveHistory, Undo } from './undo.ts';
 import { meshGeometry } from './io.ts';
 import { CageEdit } from './cageedit.ts';
 import type { Model, ModelInfo } from './models.ts';
 import type { Panel } from './panel.ts';
 import { notice, showError, ui } from './page.ts';
 import { Picking } from './picking.ts';
+import { Tools } from './tools.ts';
 import { Precompute } from './precompute.ts';
 import { startEditor } from './startup.ts';
 import { applyDelta, cageDelta, saveLocal, storeModel, urlFor } from './state.ts';
@@ -40,6 +42,7 @@ export class Editor {
   viewB: View | null = null;
   readonly gizmo: Gizmo;
   readonly picking: Picking;
+  readonly tools: Tools;
   readonly precompute: Precompute;
   readonly edit: CageEdit;
   panel: Panel | null = null;
@@ -51,18 +54,23 @@ export class Editor {
   /** The current cage pose (flat xyz, rest vertex order). */
   cagePos: Float64Array = new Float64Array(0);
   selection = new Set<number>();
-  readonly history = new History();
+  /** Undo steps: the pose with the parameters and deformers (undo.ts). */
+  readonly history = new Undo(this);
   readonly params: EditorParams = { ...DEFAULT_PARAMS };
   method: Method = 'somigliana';
   compare: Method | null = null;
 
   needsRender = true;
-  deformMs = 0;
+  /** The last deformation's time in view A and in view B (null: none yet, or one view); the last frame's draw time. */
+  deformMs: number | null = null;
+  deformMsB: number | null = null;
+  renderMs = 0;
   /** The file task in progress (see `track`). */
   private task: Promise<unknown> = Promise.resolve();
   private dirty = false;
   private inFlight = false;
   private frameTimes: number[] = [];
+  private hudAt = 0;
   private saveTimer = 0;
 
   constructor() {
@@ -71,6 +79,7 @@ export class Editor {
     this.viewA = new View(ui.canvasA, this.camera, 0);
     this.gizmo = new Gizmo(this);
     this.picking = new Picking(this);
+    this.tools = new Tools(this); // after the picking: its lasso listener runs after the picking's
     this.edit = new CageEdit(this);
     this.precompute = new Precompute(() => (this.needsRender = true));
     this.viewA.controls.addEventListener('change', () => (this.needsRender = true));
@@ -124,6 +133,7 @@ export class Editor {
     const s = this.state();
     history.replaceState(null, '', urlFor(s));
     saveLocal(s);
+    saveHistory(this);
   }
 
   // --- models and deformers ------------------------------------------------------------------
@@ -139,8 +149,9 @@ export class Editor {
     this.precompute.reset();
     this.model?.cage.dispose();
     this.model = model;
+    this.deformMs = this.deformMsB = null;
     this.cagePos = state ? applyDelta(model.rest, state.cage) : Float64Array.from(model.rest);
-    this.history.clear();
+    this.history.reset();
     this.setSelection([]);
     const cageArrays = { positions: model.rest, faces: model.cage.faces };
     this.viewA.setModel(meshGeometry(model.mesh), cageArrays);
@@ -179,6 +190,7 @@ export class Editor {
       return;
     }
     this.method = method;
+    this.history.settingsDone();
     this.panel?.sync();
     updateLabels(this);
     this.requestDeform();
@@ -203,6 +215,7 @@ export class Editor {
       }
     }
     this.compare = method;
+    this.history.settingsDone();
     this.panel?.sync();
     ui.canvasB.hidden = method === null;
     ui.labelB.hidden = method === null;
@@ -216,6 +229,7 @@ export class Editor {
       this.updateCageHelpers();
     }
     updateLabels(this);
+    keepInView(this); // each view is half as wide now (or twice)
     this.requestDeform();
     this.scheduleSave();
     await this.calm();
@@ -242,12 +256,15 @@ export class Editor {
     const cage = Float64Array.from(this.cagePos);
     const params = { ...this.params };
     const t0 = performance.now();
-    Promise.all([this.precompute.deformer(this.method, a).deform(cage, params), b && this.viewB && this.compare ? this.precompute.deformer(this.compare, b).deform(cage, params) : Promise.resolve(null)])
-      .then(([pa, pb]) => {
+    // Each view's own deformation time (the two pools run at once).
+    const timed = (p: Promise<Float32Array>): Promise<{ pos: Float32Array; ms: number }> => p.then((pos) => ({ pos, ms: performance.now() - t0 }));
+    Promise.all([timed(this.precompute.deformer(this.method, a).deform(cage, params)), b && this.viewB && this.compare ? timed(this.precompute.deformer(this.compare, b).deform(cage, params)) : Promise.resolve(null)])
+      .then(([ra, rb]) => {
         if (gen !== this.precompute.generation) return;
-        this.viewA.target?.apply(pa);
-        if (pb && this.viewB?.target) this.viewB.target.apply(pb);
-        this.deformMs = performance.now() - t0;
+        this.viewA.target?.apply(ra.pos);
+        if (rb && this.viewB?.target) this.viewB.target.apply(rb.pos);
+        this.deformMs = ra.ms;
+        this.deformMsB = rb?.ms ?? null;
         this.needsRender = true;
       })
       .catch((e) => {
@@ -263,14 +280,22 @@ export class Editor {
       requestAnimationFrame(tick);
       if (this.dirty && !this.inFlight) this.runDeform();
       const resized = this.viewA.resize() || (this.viewB?.resize() ?? false);
-      if (this.needsRender || resized) {
+      const draw = this.needsRender || resized;
+      if (draw) {
         this.needsRender = false;
         this.frameCamera();
+        this.tools.beforeRender();
+        const r0 = performance.now();
         this.viewA.render();
         if (this.compare && this.viewB) this.viewB.render();
+        this.renderMs = performance.now() - r0;
         this.frameTimes.push(now);
+      }
+      // Also when nothing is drawn: the status line turns idle and follows the precompute.
+      if (draw || now - this.hudAt > 500) {
         while (this.frameTimes.length && this.frameTimes[0] < now - 1000) this.frameTimes.shift();
         updateHud(this, this.frameTimes.length);
+        this.hudAt = now;
       }
     };
     requestAnimationFrame(tick);
@@ -326,8 +351,7 @@ export class Editor {
   commit(before: Float64Array): void {
     if (this.edit.active) return this.edit.commit(before);
     this.edit.checkPose();
-    if (before.every((x, i) => x === this.cagePos[i])) return;
-    this.history.push(before);
+    if (!this.history.poseDone(before)) return;
     this.gizmo.place();
     this.scheduleSave();
   }
@@ -344,20 +368,17 @@ export class Editor {
 
   undo(): void {
     if (this.edit.active) return this.edit.undo();
-    const prev = this.history.undo(this.cagePos);
-    if (!prev) return notice('Nothing to undo.', 1500);
-    this.restore(prev);
+    this.history.undo();
   }
 
   redo(): void {
     if (this.edit.active) return this.edit.redo();
-    const next = this.history.redo(this.cagePos);
-    if (!next) return notice('Nothing to redo.', 1500);
-    this.restore(next);
+    this.history.redo();
   }
 
-  private restore(cage: Float64Array): void {
-    this.cagePos = cage;
+  /** Shows a pose without an undo step (undo and redo put poses back with it). */
+  setPose(cage: Float64Array): void {
+    this.cagePos = Float64Array.from(cage);
     this.cageMoved();
     this.edit.checkPose();
     this.gizmo.place();

@@ -12,7 +12,7 @@ import { boxCage, ImportError, readMeshFile, writeGlb, writeMeshObj } from './io
 import type { MeshArrays } from './io.ts';
 import { customModel, fromUp, toUp } from './models.ts';
 import type { Model, UpAxis } from './models.ts';
-import { clearError, notice, showError, ui } from './page.ts';
+import { clearError, clearNotices, notice, showError, ui } from './page.ts';
 import { download } from '../common/page.ts';
 import { bindImportDialog, openImportDialog } from './importdialog.ts';
 
@@ -56,6 +56,7 @@ async function makeModel(c: ImportChoice): Promise<Model | null> {
 /** Imports what the dialog names; the model replaces the current one (kept for the next visit). */
 export async function importModel(ed: Editor, c: ImportChoice): Promise<void> {
   clearError();
+  clearNotices();
   const model = await makeModel(c);
   if (!model) return notice('Automatic cage cancelled; the model is unchanged.', 4000);
   if (model.cage.reoriented) notice(`${model.origin.name}: ${model.cage.warnings.join('; ')}.`, 8000);

@@ -1,4 +1,4 @@
-// The gizmo: three's TransformControls on a pivot at the selection's centroid. Dragging it
+// The gizmo: three's TransformControls on a pivot at the selection's centroid (or the 3D cursor: tools.ts). Dragging it
 // translates, rotates or scales the selected cage vertices about the pivot, as one undo step.
 import { Matrix4, Object3D, Vector3 } from 'three';
 import { TransformControls } from 'three/examples/jsm/controls/TransformControls.js';
@@ -14,7 +14,7 @@ export class Gizmo {
   readonly transform: TransformControls;
   readonly pivot = new Object3D();
   /** The drag in progress: the cage before it, and the selection's positions relative to the pivot. */
-  private drag: { before: Float64Array; inverse: Matrix4; starts: Map<number, Vector3> } | null = null;
+  private drag: { before: Float64Array; inverse: Matrix4; starts: Map<number, Vector3>; map: (i: number, start: Vector3, m: Matrix4) => Vector3 } | null = null;
 
   constructor(private readonly editor: Editor) {
     const view = editor.viewA;
@@ -46,10 +46,7 @@ export class Gizmo {
       this.transform.detach();
       return;
     }
-    const c = new Vector3();
-    for (const i of ed.selection) c.add(ed.vertex(i));
-    c.divideScalar(ed.selection.size);
-    this.pivot.position.copy(c);
+    this.pivot.position.copy(ed.tools.pivotPoint());
     this.pivot.quaternion.identity();
     this.pivot.scale.set(1, 1, 1);
     this.pivot.updateMatrixWorld();
@@ -97,13 +94,15 @@ export class Gizmo {
       this.pivot.updateMatrixWorld();
       const starts = new Map<number, Vector3>();
       for (const i of ed.selection) starts.set(i, ed.vertex(i));
-      this.drag = { before: Float64Array.from(ed.cagePos), inverse: this.pivot.matrixWorld.clone().invert(), starts };
+      const map = ed.tools.mapper(this.pivot.position.clone());
+      this.drag = { before: Float64Array.from(ed.cagePos), inverse: this.pivot.matrixWorld.clone().invert(), starts, map };
     });
     t.addEventListener('objectChange', () => {
       if (!this.drag) return;
       this.pivot.updateMatrixWorld();
       const m = this.pivot.matrixWorld.clone().multiply(this.drag.inverse);
-      for (const [i, start] of this.drag.starts) ed.setVertex(i, start.clone().applyMatrix4(m));
+      for (const [i, start] of this.drag.starts) ed.setVertex(i, this.drag.map(i, start, m));
+      ed.tools.follow(this.drag.before);
       ed.cageMoved();
     });
     t.addEventListener('mouseUp', () => {

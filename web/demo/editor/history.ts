@@ -30,6 +30,17 @@ export class History<T = Float64Array> {
     return next;
   }
 
+  /** Both stacks, oldest first (for saving). */
+  stacks(): { undo: readonly T[]; redo: readonly T[] } {
+    return { undo: this.undoStack, redo: this.redoStack };
+  }
+
+  /** Replaces both stacks (a saved history). */
+  load(undo: T[], redo: T[]): void {
+    this.undoStack = undo.slice(-this.limit);
+    this.redoStack = redo.slice(-this.limit);
+  }
+
   clear(): void {
     this.undoStack = [];
     this.redoStack = [];

@@ -1,6 +1,6 @@
 // The editor's keyboard shortcuts: undo/redo, select all, clear the selection, gizmo modes,
 // framing and the axis views (as Blender: Home, F here for the selection, 1 / 3 / 7 on the
-// numpad or the main row), and Tab for the cage edit mode.
+// numpad or the main row), and Tab in the view for the cage edit mode.
 import { frameAll, frameSelection, viewFrom } from './display.ts';
 import type { Editor } from './editor.ts';
 
@@ -11,8 +11,23 @@ const VIEW_KEYS: Record<string, 'front' | 'side' | 'top'> = { '1': 'front', '3':
  * (not while typing in a field or while a dialog is open).
  */
 export function bindKeys(ed: Editor): void {
+  // Tab toggles the cage edit mode in a view the user works in (clicked, or focused by a script);
+  // a view reached by Tab itself (keyboard navigation) lets the next Tab move on, so that Tab
+  // reaches every control.
+  let lastKeyTab = false;
+  let tabbedIn = false;
+  ed.viewA.canvas.addEventListener('focus', () => (tabbedIn = lastKeyTab));
+  window.addEventListener(
+    'pointerdown',
+    (ev) => {
+      lastKeyTab = false;
+      if (ev.target === ed.viewA.canvas) tabbedIn = false;
+    },
+    { capture: true },
+  );
   // Capture phase: lil-gui stops key events from leaving its panel.
   window.addEventListener('keydown', (ev) => {
+    lastKeyTab = ev.key === 'Tab';
     const t = ev.target as HTMLElement | null;
     if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA' || t.closest('dialog'))) return;
     const mod = ev.ctrlKey || ev.metaKey;
@@ -38,8 +53,8 @@ export function bindKeys(ed: Editor): void {
       frameSelection(ed);
     } else if (!mod && VIEW_KEYS[ev.key]) {
       viewFrom(ed, VIEW_KEYS[ev.key]);
-    } else if (!mod && key === 'tab' && (t === document.body || t === ed.viewA.canvas)) {
-      // Only from the view (or nothing focused): elsewhere Tab moves the focus as usual.
+    } else if (!mod && !ev.shiftKey && key === 'tab' && t === ed.viewA.canvas && !tabbedIn) {
+      // Only from the view: elsewhere Tab moves the focus as usual.
       ev.preventDefault();
       if (ed.edit.active) ed.track(ed.edit.bind());
       else ed.edit.enter();

@@ -10,6 +10,7 @@ import { Editor } from './editor.ts';
 import { exportObj } from './files.ts';
 import type { GizmoStep } from './gizmo.ts';
 import { Vector3 } from 'three';
+import { layoutPage } from './layout.ts';
 import { showError, ui } from './page.ts';
 import { urlFor } from './state.ts';
 
@@ -44,6 +45,10 @@ interface EditorHooks {
   /** World points (flat xyz) in CSS pixels of view A, with the camera as drawn. */
   project(points: number[]): { x: number; y: number }[];
   camera(): { position: number[]; target: number[] };
+  /** Whether the pointer is over one of the gizmo's handles (it would take a press there, but for a cage handle's). */
+  readonly gizmoHovered: boolean;
+  /** The influence view's painted vertex and its weight per mesh point (null: not computed), once on screen. */
+  influence(): Promise<{ vertex: number; weights: number[] } | null>;
 }
 
 declare global {
@@ -105,6 +110,15 @@ function hooks(editor: Editor): EditorHooks {
       return out;
     },
     camera: () => ({ position: editor.camera.position.toArray(), target: editor.viewA.controls.target.toArray() }),
+    get gizmoHovered() {
+      return editor.gizmo.hovered;
+    },
+    influence: async () => {
+      const inf = editor.tools.influence;
+      await inf.ready();
+      const w = inf.column(inf.vertex());
+      return w ? { vertex: inf.vertex(), weights: Array.from(w) } : null;
+    },
   };
 }
 
@@ -126,6 +140,7 @@ async function timeDeform(ed: Editor, n: number): Promise<number> {
 async function main(): Promise<void> {
   // The wasm core is compiled once: the page's instance and every worker's are made from it.
   await init(await compileWasm());
+  layoutPage();
   const editor = new Editor();
   const h = hooks(editor);
   window.__editor = h;

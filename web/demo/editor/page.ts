@@ -48,12 +48,26 @@ const errors = errorPanel({ panel: ui.error, title: ui.errorTitle, message: ui.e
 export const showError = errors.show;
 export const clearError = errors.hide;
 
-let noticeTimer = 0;
-
-/** A message at the bottom of the page for `ms` milliseconds. */
+/**
+ * A message in the notice stack (the dock above the status line) for `ms` milliseconds. The
+ * same text again renews its notice rather than stacking a copy; at most four show at once.
+ */
 export function notice(text: string, ms = 5000): void {
-  ui.notice.textContent = text;
+  for (const n of ui.notice.querySelectorAll('.notice')) if (n.textContent === text) n.remove();
+  const n = document.createElement('div');
+  n.className = 'notice';
+  n.textContent = text;
+  ui.notice.append(n);
+  while (ui.notice.children.length > 4) ui.notice.firstElementChild?.remove();
   ui.notice.hidden = false;
-  clearTimeout(noticeTimer);
-  noticeTimer = window.setTimeout(() => (ui.notice.hidden = true), ms);
+  window.setTimeout(() => {
+    n.remove();
+    if (!ui.notice.childElementCount) ui.notice.hidden = true;
+  }, ms);
+}
+
+/** Removes every notice (a new import: what was said about the previous one no longer holds). */
+export function clearNotices(): void {
+  ui.notice.replaceChildren();
+  ui.notice.hidden = true;
 }

@@ -83,10 +83,32 @@ export class Panel {
       ed.requestDeform();
       ed.scheduleSave();
     };
-    d.add(ed.params, 'nu', 0, 0.49, 0.01).name('ν (Poisson ratio)').onChange(live);
-    d.add(ed.params, 'blend', 0, 1, 0.01).name('blend (local rotations)').onChange(live);
-    d.add(ed.params, 'bulging', ['none', 'solid-angle', 'swept-volume']).name('bulging').onChange(live);
-    d.add(ed.params, 'sigma', 0, 3, 0.05).name('σ (bulging strength)').onChange(live);
+    const done = (): void => ed.history.settingsDone();
+    d.add(ed.params, 'nu', 0, 0.49, 0.01).name('ν (Poisson ratio)').onChange(live).onFinishChange(done);
+    d.add(ed.params, 'blend', 0, 1, 0.01).name('blend (local rotations)').onChange(live).onFinishChange(done);
+    // Bulging needs σ > 0: the menu says so while σ = 0, σ is off without a bulging mode, and
+    // picking a mode at σ = 0 sets σ = 1.
+    this.controllers.bulging = d
+      .add(ed.params, 'bulging', ['none', 'solid-angle', 'swept-volume'])
+      .name('bulging')
+      .onChange(() => {
+        if (ed.params.bulging !== 'none' && ed.params.sigma === 0) {
+          ed.params.sigma = 1;
+          notice('Bulging needs σ > 0: σ is set to 1 (the σ slider sets its strength).', 5000);
+        }
+        this.showSettings();
+        live();
+      })
+      .onFinishChange(done);
+    this.controllers.sigma = d
+      .add(ed.params, 'sigma', 0, 3, 0.05)
+      .name('σ (bulging strength)')
+      .onChange(() => {
+        this.showSettings();
+        live();
+      })
+      .onFinishChange(done);
+    this.showSettings();
 
     const e = gui.addFolder('Selection');
     this.controllers.mode = e
@@ -163,6 +185,18 @@ export class Panel {
     this.deformer.compare = this.editor.compare ?? 'off';
     this.controllers.method.updateDisplay();
     this.controllers.compare.updateDisplay();
+  }
+
+  /** Shows the parameters the editor holds: σ greyed out without a bulging mode, a bulging mode idle at σ = 0 says so. */
+  showSettings(): void {
+    const p = this.editor.params;
+    const off = p.bulging === 'none';
+    const sigma = this.controllers.sigma;
+    sigma.updateDisplay().disable(off);
+    sigma.domElement.title = off ? 'σ acts only with a bulging mode: pick one above' : '';
+    const idle = !off && p.sigma === 0;
+    this.controllers.bulging.updateDisplay().name(idle ? 'bulging (needs σ > 0)' : 'bulging');
+    this.controllers.bulging.domElement.title = idle ? 'bulging does nothing at σ = 0: raise σ below' : '';
   }
 
   /** Shows the cage edit actions while the rest cage is edited. */

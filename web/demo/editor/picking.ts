@@ -1,6 +1,8 @@
 // Selecting and dragging cage handles in view A: a press on a handle selects it (Shift/Ctrl/Cmd
-// toggles) and drags the selection in the plane facing the camera; Shift-drag on empty space
-// draws a selection box; a click on empty space clears the selection; anything else orbits.
+// toggles) and drags the selection in the plane facing the camera; a press on a handle wins over
+// the gizmo; clicking again at the same spot cycles through the handles under the cursor (front
+// to back: hidden ones too); Shift-drag on empty space draws a selection box (Alt-drag: a lasso,
+// lasso.ts); a click on empty space clears the selection; anything else orbits.
 import { Plane, Raycaster, Vector2, Vector3 } from 'three';
 import type { Editor } from './editor.ts';
 import { ui } from './page.ts';
@@ -24,6 +26,8 @@ export class Picking {
   } | null = null;
   private box: { pointerId: number; x0: number; y0: number; x1: number; y1: number; add: boolean } | null = null;
   private click: Point | null = null;
+  /** The last plain click on handles: where, the handles under it (front first), which one it took. */
+  private cycle: { x: number; y: number; list: number[]; k: number } | null = null;
   private raycaster = new Raycaster();
 
   constructor(private readonly editor: Editor) {
@@ -68,6 +72,31 @@ export class Picking {
       }
     });
     return best;
+  }
+
+  /**
+   * The handle a press at `p` takes: the `pick`, or, pressed again at the same spot (plain click,
+   * no drag in between), the next of the handles within the pick radius, ordered front to back.
+   */
+  private pickCycling(p: Point, plain: boolean): number {
+    const first = this.pick(p);
+    if (first < 0 || !plain) {
+      this.cycle = null;
+      return first;
+    }
+    const ed = this.editor;
+    const eye = ed.camera.position;
+    const under: number[] = [];
+    this.handleScreen().forEach((s, i) => {
+      if (Math.hypot(s.x - p.x, s.y - p.y) <= HIT_RADIUS) under.push(i);
+    });
+    under.sort((a, b) => ed.vertex(a).distanceTo(eye) - ed.vertex(b).distanceTo(eye));
+    const list = [first, ...under.filter((i) => i !== first)];
+    const c = this.cycle;
+    const same = c && Math.hypot(c.x - p.x, c.y - p.y) < 4 && c.list.length === list.length && c.list.every((i) => list.includes(i));
+    const k = same ? (c.k + 1) % c.list.length : 0;
+    this.cycle = { x: p.x, y: p.y, list: same ? c.list : list, k };
+    return this.cycle.list[k];
   }
 
   private ray(p: Point): Raycaster {
@@ -122,14 +151,16 @@ export class Picking {
       'pointerdown',
       (ev) => {
         if (ev.button !== 0 || !ed.model) return;
-        if (ed.gizmo.hovered) return;
         const p = this.pointer(ev);
-        const hit = this.pick(p);
+        const plain = !(ev.shiftKey || ev.ctrlKey || ev.metaKey || ev.altKey);
+        const hit = ed.tools.settings.hideCage ? -1 : this.pickCycling(p, plain);
+        // A press that starts on a handle is the handle's, even inside the gizmo.
+        if (hit < 0 && ed.gizmo.hovered) return;
         if (hit >= 0) {
           this.pressHandle(ev, p, hit);
           ev.stopImmediatePropagation();
           ev.preventDefault();
-        } else if (ev.shiftKey) {
+        } else if (ev.shiftKey && !ev.altKey) {
           this.box = { pointerId: ev.pointerId, x0: p.x, y0: p.y, x1: p.x, y1: p.y, add: true };
           canvas.setPointerCapture(ev.pointerId);
           this.drawBox();
@@ -149,6 +180,8 @@ export class Picking {
         const delta = at.sub(this.drag.startHit);
         for (const [i, start] of this.drag.starts) ed.setVertex(i, start.clone().add(delta));
         this.drag.moved = true;
+        this.cycle = null;
+        ed.tools.follow(this.drag.before);
         ed.gizmo.place();
         ed.cageMoved();
       } else if (this.box && ev.pointerId === this.box.pointerId) {

@@ -19,6 +19,10 @@ export class Precompute {
   generation = 0;
   /** Wall time of the last finished precompute. */
   ms = 0;
+  /** Wall time of each deformer's precompute, for the status line. */
+  readonly times = new Map<Method, number>();
+  /** The precompute in progress (points done of `n`), for the status line. */
+  current: { method: Method; done: number; n: number } | null = null;
   private pools = new Map<Method, DeformerPool>();
   /** Each pool's coordinates on the GPU (somigliana/gpu), when WebGPU has an adapter. */
   private gpus = new Map<Method, GPUDeformer>();
@@ -53,6 +57,7 @@ export class Precompute {
     this.pools.clear();
     for (const g of this.gpus.values()) g.dispose();
     this.gpus.clear();
+    this.times.clear();
     this.jobs.clear();
   }
 
@@ -95,6 +100,8 @@ export class Precompute {
       const t0 = performance.now();
       const n = model.mesh.positions.length / 3;
       const show = (done: number): void => {
+        this.current = { method, done, n };
+        this.changed();
         ui.progressBar.value = done / n;
         ui.progressText.textContent = `${METHOD_NAMES[method]} coordinates: ${done.toLocaleString('en')} / ${n.toLocaleString('en')} points`;
       };
@@ -112,11 +119,13 @@ export class Precompute {
           throw new SomiglianaError('cancelled', 'the model was replaced');
         }
         this.ms = performance.now() - t0;
+        this.times.set(method, this.ms);
         this.pools.set(method, pool);
         void this.toGpu(model, method, pool, gen);
         return pool;
       } finally {
         this.running--;
+        this.current = null;
         if (this.abort === abort) this.abort = null;
         if (this.running === 0) ui.progress.hidden = true;
         this.jobs.delete(method);

@@ -6,11 +6,14 @@ import type { Model } from './models.ts';
 import { notice, showError } from './page.ts';
 import { Panel } from './panel.ts';
 import { Animation } from './timeline.ts';
+import { bindPanel } from './layout.ts';
+import { loadHistory, readHistory } from './undo.ts';
 import { decodeState, loadLocal, loadStoredModel, stateFromUrl } from './state.ts';
 import type { EditorState } from './state.ts';
 
 export async function startEditor(ed: Editor, defaults: EditorState): Promise<void> {
   ed.models = await loadModelIndex();
+  const history = readHistory();
   let state = defaults;
   const saved = stateFromUrl() ?? loadLocal();
   if (saved) {
@@ -41,11 +44,14 @@ export async function startEditor(ed: Editor, defaults: EditorState): Promise<vo
   ed.method = state.method;
   ed.compare = state.compare;
   ed.panel = new Panel(ed);
+  ed.tools.addPanel(ed.panel.gui);
   ed.anim = new Animation(ed, ed.panel.gui);
+  bindPanel(ed.panel.gui);
   if (custom) {
     await ed.setModel(custom, state);
   } else {
     const info = ed.models.find((m) => m.name === state.model)!;
     await ed.setModel(await loadBuiltin(info), state);
   }
+  loadHistory(ed, history);
 }
