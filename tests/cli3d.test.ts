@@ -117,7 +117,7 @@ describe('somigliana deform (3D, the bar and its bend pose)', () => {
       // --json
       const j = JSON.parse(r.out);
       expect(j).toMatchObject({ method, dim: 3, points: N, cageVertices: V, cageFaces: F, out: `out-${method}.obj` });
-      expect(j.params).toEqual({ nu: 0.3, blend: 0, bulging: 'swept-volume', sigma: 0 });
+      expect(j.params).toEqual({ nu: 0.3, blend: 0, bulging: 'swept-volume', sigma: 0, rotations: 'vertex' });
       expect(typeof j.precomputeMs).toBe('number');
       expect(j.precomputeMs).toBeGreaterThan(0);
       expect(typeof j.deformMs).toBe('number');
@@ -145,9 +145,9 @@ describe('somigliana deform (3D, the bar and its bend pose)', () => {
     expect(worst).toBeLessThan(1e-4);
   });
 
-  it('passes ν, blend, bulging and σ through to the library', () => {
-    const params: DeformParams = { nu: 0.2, blend: 0.5, bulging: 'solid-angle', sigma: 1.5 };
-    const r = cli('deform', '--mesh', 'small.obj', '--cage', 'bar.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'p.obj', '--nu', '0.2', '--blend', '0.5', '--bulging', 'solid-angle', '--sigma', '1.5', '--json');
+  it('passes ν, blend, bulging, σ and the rotation mode through to the library', () => {
+    const params: DeformParams = { nu: 0.2, blend: 0.5, bulging: 'solid-angle', sigma: 1.5, rotations: 'point' };
+    const r = cli('deform', '--mesh', 'small.obj', '--cage', 'bar.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'p.obj', '--nu', '0.2', '--blend', '0.5', '--bulging', 'solid-angle', '--sigma', '1.5', '--rotations', 'point', '--json');
     expect(r.code, r.err).toBe(0);
     expect(JSON.parse(r.out).params).toEqual(params);
     const c = cageOf(CAGE);

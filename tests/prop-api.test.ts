@@ -29,7 +29,7 @@ const METHODS: Method[] = ['somigliana', 'green', 'mvc'];
 const BULGING: Bulging[] = ['none', 'solid-angle', 'swept-volume'];
 /** Every combination of the Somigliana parameters the guarantees (docs/math.md#guarantees) are checked for. */
 const COMBOS: Required<DeformParams>[] = [];
-for (const blend of [0, 0.5, 1]) for (const bulging of BULGING) for (const sigma of [0, 1.5]) for (const nu of [0, 0.3, 0.45]) COMBOS.push({ blend, bulging, sigma, nu });
+for (const blend of [0, 0.5, 1]) for (const bulging of BULGING) for (const sigma of [0, 1.5]) for (const nu of [0, 0.3, 0.45]) COMBOS.push({ blend, bulging, sigma, nu, rotations: 'vertex' });
 
 // ---------------------------------------------------------------------------------------
 // Arbitraries

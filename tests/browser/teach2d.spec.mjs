@@ -568,6 +568,31 @@ test('teach: ν, blend, bulging and σ change the Somigliana panel only', async 
   await page.screenshot({ path: join(shots, 'teach-params.png') });
 });
 
+test('teach: the rotations menu switches the Somigliana panel between vertex and point rotations on the bar with its right end moved, and does nothing at blend 0', async () => {
+  await page.selectOption('#preset', 'bar');
+  await settle();
+  // Move the bar's right end.
+  for (const v of [16, 17, 18, 19, 20]) await dragVertex(v, 0, -60);
+  await page.fill('#blend', '0');
+  await page.selectOption('#rotations', 'vertex');
+  await settle();
+  const v0 = await sums();
+  await page.selectOption('#rotations', 'point');
+  await settle();
+  const p0 = await sums();
+  assert(p0.somigliana === v0.somigliana, `at blend 0 the rotation mode changed Somigliana (${v0.somigliana} → ${p0.somigliana})`);
+  await page.fill('#blend', '1');
+  await settle();
+  const p1 = await sums();
+  await page.selectOption('#rotations', 'vertex');
+  await settle();
+  const v1 = await sums();
+  assert(Math.abs(p1.somigliana - v1.somigliana) > 1e-3, `at blend 1 the rotation mode did not change Somigliana (${v1.somigliana})`);
+  assert(p1.mvc === v1.mvc && p1.green === v1.green, 'the rotation mode changed MVC or Green');
+  assert((await T(() => window.__teach.params.rotations)) === 'vertex', 'the page did not take the menu value');
+  await page.screenshot({ path: join(shots, 'teach-bar-rotations.png') });
+});
+
 test('teach: a self-intersecting cage is flagged (visible panel, red edges), without console errors', async () => {
   await page.click('#mode-draw');
   for (const [x, y] of [

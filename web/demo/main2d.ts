@@ -32,6 +32,7 @@ const ui = {
   blendValue: el('blend-value', HTMLOutputElement),
   sigmaValue: el('sigma-value', HTMLOutputElement),
   bulging: el('bulging', HTMLSelectElement),
+  rotations: el('rotations', HTMLSelectElement),
   reset: el('reset', HTMLButtonElement),
   status: el('status', HTMLDivElement),
   error: el('error', HTMLDivElement),
@@ -174,7 +175,7 @@ class Demo2D {
 
   private bindEvents(): void {
     ui.method.addEventListener('change', () => this.setMethod(ui.method.value as Method));
-    for (const input of [ui.nu, ui.blend, ui.sigma, ui.bulging]) {
+    for (const input of [ui.nu, ui.blend, ui.sigma, ui.bulging, ui.rotations]) {
       input.addEventListener('input', () => {
         this.readControls();
         this.deform();

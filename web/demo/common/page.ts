@@ -1,7 +1,7 @@
 // What every demo page needs around its drawing: typed lookup of its elements, the error panel,
 // downloads, and the deformation controls (ν, blend, σ, bulging) of the 2D pages.
 import { SomiglianaError } from '../../src/index.ts';
-import type { Bulging, DeformParams } from '../../src/index.ts';
+import type { Bulging, DeformParams, Rotations } from '../../src/index.ts';
 
 /** The element `#id`, checked to be a `type`; `page` names the page in the error when it is missing. */
 export function element<T extends HTMLElement>(page: string, id: string, type: new () => T): T {
@@ -73,6 +73,8 @@ export interface DeformControls {
   blend: HTMLInputElement;
   sigma: HTMLInputElement;
   bulging: HTMLSelectElement;
+  /** The rotation mode (docs/math.md#point-rotations); pages without it use the paper's. */
+  rotations?: HTMLSelectElement;
   nuValue: HTMLOutputElement;
   blendValue: HTMLOutputElement;
   sigmaValue: HTMLOutputElement;
@@ -85,6 +87,7 @@ export function readDeformControls(c: DeformControls): Required<DeformParams> {
     blend: Number(c.blend.value),
     sigma: Number(c.sigma.value),
     bulging: c.bulging.value as Bulging,
+    rotations: (c.rotations?.value ?? 'vertex') as Rotations,
   };
   c.nuValue.textContent = params.nu.toFixed(2);
   c.blendValue.textContent = params.blend.toFixed(2);

@@ -107,7 +107,7 @@ export function bindControls(app: Teach): void {
       app.requestFrame();
     });
   }
-  for (const input of [ui.nu, ui.blend, ui.sigma, ui.bulging]) {
+  for (const input of [ui.nu, ui.blend, ui.sigma, ui.bulging, ui.rotations]) {
     input.addEventListener('input', () => {
       const nu = app.params.nu;
       app.params = readDeformControls(ui);

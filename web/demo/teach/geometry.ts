@@ -151,6 +151,20 @@ export const PRESETS: Record<string, { label: string; make: () => Flat }> = {
     make: () => Float64Array.from([-1, -1, 0, -1, 1, -1, 1, 0, 1, 1, 0, 1, -1, 1, -1, 0]),
   },
   star: { label: 'star', make: () => ring(10, (k) => (k % 2 === 0 ? 1.15 : 0.5)) },
+  // A 4:1 bar with 16 × 4 boundary segments, to bend: with blend near 1 the paper's vertex
+  // rotations pull its middle out of the cage, point rotations do not (docs/math.md#point-rotations).
+  bar: {
+    label: 'bar (to bend)',
+    make: () => {
+      const [l, h, nx, ny] = [2.4, 0.6, 16, 4];
+      const p: number[] = [];
+      for (let i = 0; i < nx; i++) p.push(-l / 2 + (l * i) / nx, -h / 2);
+      for (let j = 0; j < ny; j++) p.push(l / 2, -h / 2 + (h * j) / ny);
+      for (let i = 0; i < nx; i++) p.push(l / 2 - (l * i) / nx, h / 2);
+      for (let j = 0; j < ny; j++) p.push(-l / 2, h / 2 - (h * j) / ny);
+      return Float64Array.from(p);
+    },
+  },
   'l-shape': {
     label: 'L-shape',
     make: () => Float64Array.from([-0.9, -1, 0, -1, 0.95, -1, 0.95, -0.2, 0, -0.2, -0.1, 0.4, -0.1, 1.05, -0.9, 1.05, -0.9, 0]),

@@ -55,7 +55,7 @@ interface TeachHooks {
   readonly highlight: Highlight | null;
   readonly undoDepth: number;
   readonly overlays: { field: boolean; normals: boolean; tractions: boolean; ghost: boolean };
-  readonly params: { nu: number; blend: number; bulging: string; sigma: number };
+  readonly params: { nu: number; blend: number; bulging: string; sigma: number; rotations: string };
   readonly rest: number[];
   readonly deformed: number[];
   readonly lastExport: { kind: string; bytes: number; text?: string } | null;

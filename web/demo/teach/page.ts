@@ -20,6 +20,7 @@ export const ui = {
   blend: el('blend', HTMLInputElement),
   sigma: el('sigma', HTMLInputElement),
   bulging: el('bulging', HTMLSelectElement),
+  rotations: el('rotations', HTMLSelectElement),
   nuValue: el('nu-value', HTMLOutputElement),
   blendValue: el('blend-value', HTMLOutputElement),
   sigmaValue: el('sigma-value', HTMLOutputElement),

@@ -71,6 +71,7 @@ export function decodeState(text: string): TeachState {
       blend: num(p.blend, 0, 0, 1),
       bulging: BULGING.includes(p.bulging as Bulging) ? (p.bulging as Bulging) : 'swept-volume',
       sigma: num(p.sigma, 0, 0, 3),
+      rotations: p.rotations === 'point' ? 'point' : 'vertex',
     },
     content: CONTENTS.includes(o.content as Content) ? (o.content as Content) : 'picture',
     preset: typeof o.preset === 'string' ? o.preset : '',

@@ -5,7 +5,7 @@
 // toolbar and side panel), input.ts (the mouse on the panels), steps.ts (the explanation),
 // pose.ts (the engine's pose values), state.ts (history and links), export.ts (PNG and SVG).
 import { Cage, CageError } from '../../src/index.ts';
-import type { Bulging, CageDeformer, Method } from '../../src/index.ts';
+import type { Bulging, CageDeformer, Method, Rotations } from '../../src/index.ts';
 import { bindControls, fillPickOptions, showValidation } from './controls.ts';
 import { buildContent, disposeDeformers } from './coords.ts';
 import { defaultPicture } from './artwork.ts';
@@ -74,7 +74,7 @@ export class Teach {
   rows: Partial<Record<Method, Float64Array>> = {};
   rowLength: Partial<Record<Method, number>> = {};
   out: Partial<Record<Method, Float64Array>> = {};
-  params = { nu: 0.3, blend: 0, bulging: 'swept-volume' as Bulging, sigma: 0 };
+  params = { nu: 0.3, blend: 0, bulging: 'swept-volume' as Bulging, sigma: 0, rotations: 'vertex' as Rotations };
   pick: Pick = { kind: 'vertex', index: 0 };
   overlays = { field: false, normals: false, tractions: false, ghost: true };
   step = 0;
@@ -250,6 +250,7 @@ export class Teach {
     ui.blend.value = String(s.params.blend);
     ui.sigma.value = String(s.params.sigma);
     ui.bulging.value = s.params.bulging;
+    ui.rotations.value = s.params.rotations;
     ui.nuValue.textContent = s.params.nu.toFixed(2);
     ui.blendValue.textContent = s.params.blend.toFixed(2);
     ui.sigmaValue.textContent = s.params.sigma.toFixed(2);
