@@ -281,7 +281,17 @@ test('ux: undo covers ν and the deformer, and the history survives a reload', a
   await settle();
   assert((await hook(() => window.__editor.method)) === 'mvc', 'redo did not switch the deformer again');
   const sum = await hook(() => window.__editor.checksum());
-  await page.waitForFunction(() => (localStorage.getItem('somigliana.editor.history') ?? '').includes('"redo":[{'), null, { timeout: 10_000 });
+  // The autosave holds this state and this history: the step back to Somigliana on the undo side, the ν step on the redo side.
+  await page.waitForFunction(
+    () => {
+      const state = window.__editor.stateUrl().split('#state=')[1];
+      const h = JSON.parse(localStorage.getItem('somigliana.editor.history') ?? 'null');
+      const saved = [...Array(localStorage.length).keys()].some((i) => localStorage.getItem(localStorage.key(i)) === state);
+      return saved && h?.undo.at(-1)?.method === 'somigliana' && h.redo.length === 1 && h.redo[0].params.nu === 0.2;
+    },
+    null,
+    { timeout: 10_000 },
+  );
   await page.reload({ waitUntil: 'load' });
   await waitReady();
   await settle();
@@ -462,6 +472,20 @@ test('ux: numeric entry moves and turns the selection about the pivot: selection
   const want = [centre[0] - vy, centre[1] + vx, c1[3 * k + 2]];
   assert(dist(vertexOf(c2, k), want) < 1e-9, `a quarter turn about the cursor gave ${vertexOf(c2, k)}, expected ${want}`);
   await button('clear the fields').click();
+  // Shift+right-click on the mesh moves the cursor onto the mesh's surface, under the pointer.
+  const view = await box('#view');
+  const m = await modelOnScreen();
+  const at = { x: (m.x0 + m.x1) / 2, y: (m.y0 + m.y1) / 2 };
+  await page.keyboard.down('Shift');
+  await page.mouse.click(view.x + at.x, view.y + at.y, { button: 'right' });
+  await page.keyboard.up('Shift');
+  const cur = await hook(() => window.__editor.cursor());
+  const [onScreen] = await hook((p) => window.__editor.project(p), cur);
+  assert(dist(cur, centre) > 1e-3 && Math.hypot(onScreen.x - at.x, onScreen.y - at.y) < 1.5, `the cursor went to ${cur} (on screen ${JSON.stringify(onScreen)}), clicked at ${JSON.stringify(at)}`);
+  const mesh = await hook(() => window.__editor.meshPositions());
+  let nearest = Infinity;
+  for (let p = 0; p < mesh.length; p += 3) nearest = Math.min(nearest, dist(cur, [mesh[p], mesh[p + 1], mesh[p + 2]]));
+  assert(nearest < 0.05 * (await restDiag()).diag, `the cursor is ${nearest} from the mesh`);
   // Individual groups: two vertices with no cage edge between them scale about themselves (stay put).
   const faces = await hook(() => window.__editor.cageFaces());
   const linked = (a, b) => {

@@ -45,6 +45,8 @@ interface EditorHooks {
   /** World points (flat xyz) in CSS pixels of view A, with the camera as drawn. */
   project(points: number[]): { x: number; y: number }[];
   camera(): { position: number[]; target: number[] };
+  /** The 3D cursor (the pivot of 'cursor' transforms), world xyz. */
+  cursor(): number[];
   /** Whether the pointer is over one of the gizmo's handles (it would take a press there, but for a cage handle's). */
   readonly gizmoHovered: boolean;
   /** The influence view's painted vertex and its weight per mesh point (null: not computed), once on screen. */
@@ -110,6 +112,7 @@ function hooks(editor: Editor): EditorHooks {
       return out;
     },
     camera: () => ({ position: editor.camera.position.toArray(), target: editor.viewA.controls.target.toArray() }),
+    cursor: () => editor.tools.cursor.toArray(),
     get gizmoHovered() {
       return editor.gizmo.hovered;
     },

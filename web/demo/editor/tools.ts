@@ -4,7 +4,7 @@
 // the cage or the mesh, or seeing through the mesh (x-ray). Every move of the selection (a handle
 // drag, the gizmo, a key, the numeric entry) ends in `follow`, which moves the mirrored and the
 // softly selected vertices with it, as part of the same undo step.
-import { AxesHelper, Euler, Matrix4, MeshStandardMaterial, Vector3 } from 'three';
+import { AxesHelper, Euler, Matrix4, MeshStandardMaterial, Raycaster, Vector2, Vector3 } from 'three';
 import type GUI from 'lil-gui';
 import type { Editor } from './editor.ts';
 import { Influence } from './influence.ts';
@@ -37,6 +37,19 @@ export class Tools {
     this.influence = new Influence(ed);
     bindLasso(ed);
     this.bindKeys();
+    // Shift+right-click on the mesh puts the 3D cursor there (as Blender's).
+    ed.viewA.canvas.addEventListener('contextmenu', (ev) => {
+      if (!ev.shiftKey || !ed.viewA.mesh) return;
+      ev.preventDefault();
+      const r = ed.viewA.canvas.getBoundingClientRect();
+      const ndc = new Vector2(((ev.clientX - r.left) / r.width) * 2 - 1, 1 - ((ev.clientY - r.top) / r.height) * 2);
+      ed.frameCamera();
+      const hit = new Raycaster();
+      hit.setFromCamera(ndc, ed.camera);
+      const at = hit.intersectObject(ed.viewA.mesh, false)[0];
+      if (at) this.setCursor(at.point);
+      else notice('Shift+right-click on the mesh to put the 3D cursor there.', 3000);
+    });
   }
 
   private faces(): ArrayLike<number> {
@@ -55,9 +68,12 @@ export class Tools {
     return Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) || 1;
   }
 
-  /** For each vertex, its mirror image across the x = centre plane of the rest cage (-1: none). */
-  mirrorPartners(): Int32Array {
-    const rest = this.ed.edit.active ? this.ed.cagePos : (this.ed.model?.rest ?? this.ed.cagePos);
+  /**
+   * For each vertex, its mirror image across the x = centre plane of the rest cage (-1: none);
+   * in the cage edit mode, of `edited` (the edited cage before the move).
+   */
+  mirrorPartners(edited?: Float64Array): Int32Array {
+    const rest = this.ed.edit.active ? (edited ?? this.ed.cagePos) : (this.ed.model?.rest ?? this.ed.cagePos);
     if (this.partners && this.partnersOf === rest && this.partners.length === rest.length / 3) return this.partners;
     const n = rest.length / 3;
     let lo = Infinity;
@@ -79,7 +95,7 @@ export class Tools {
       }
     }
     this.partners = out;
-    this.partnersOf = this.ed.edit.active ? null : rest;
+    this.partnersOf = rest;
     return out;
   }
 
@@ -93,7 +109,7 @@ export class Tools {
     const p = ed.cagePos;
     const moved = new Set(ed.selection);
     if (this.settings.mirror) {
-      const partner = this.mirrorPartners();
+      const partner = this.mirrorPartners(before);
       for (const i of ed.selection) {
         const j = partner[i];
         if (j < 0 || j === i || ed.selection.has(j)) continue;
