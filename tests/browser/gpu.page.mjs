@@ -450,3 +450,66 @@ export async function shards(name, stride, seed) {
     for (const p of parts) p.dispose();
   }
 }
+
+/** `deformOnGPU` with three's WebGPURenderer on the shared device: the geometry's vertex
+ * buffer, read back from the GPU after a draw, holds the GPU's deformed points (against the CPU
+ * f64 ones), while its JavaScript array stays at rest; a renderer without the geometry's
+ * buffers is refused. */
+export async function webgpuRenderer(name, seed) {
+  const THREE = await import('three/webgpu');
+  const { CageMeshDeformer } = await import('../../web/src/three.ts');
+  const m = await model(name, 1);
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(Float32Array.from(m.points), 3));
+  geometry.setIndex(new THREE.BufferAttribute(Uint32Array.from(m.triangles), 1));
+  const target = new CageMeshDeformer(geometry);
+  const cpu = CageDeformer.create(m.cage, target.restPositions, { precision: 'f64' });
+  const g = await GPUDeformer.create(cpu, { device: shared.device, indices: target.geometry.index.array });
+  const canvas = document.createElement('canvas');
+  canvas.width = 96;
+  canvas.height = 64;
+  document.body.append(canvas);
+  const renderer = new THREE.WebGPURenderer({ canvas, device: shared.device, antialias: false });
+  await renderer.init();
+  const scene = new THREE.Scene();
+  const camera = new THREE.PerspectiveCamera(40, 1.5, 0.1, 100);
+  camera.position.set(0, 0, 3 * m.diameter);
+  const mesh = new THREE.Mesh(target.geometry, new THREE.MeshNormalMaterial());
+  scene.add(mesh);
+  // Into a render target: presenting to a canvas loses the device in this headless Chromium
+  // (SwiftShader), whoever draws.
+  const rt = new THREE.RenderTarget(96, 64);
+  renderer.setRenderTarget(rt);
+  try {
+    const refusedBefore = !target.deformOnGPU(g, { backend: { device: shared.device, get: () => ({}) } }, m.cagePos, {});
+    renderer.render(scene, camera);
+    const pose = randomPose(m, rng(seed), 0.03);
+    const params = { blend: 0.5 };
+    const ok = target.deformOnGPU(g, renderer, pose, params);
+    renderer.render(scene, camera);
+    const attr = target.geometry.getAttribute('position');
+    const vbuf = renderer.backend.get(attr).buffer;
+    const stage = shared.device.createBuffer({ size: attr.count * 12, usage: 0x1 | 0x8 });
+    const enc = shared.device.createCommandEncoder();
+    enc.copyBufferToBuffer(vbuf, 0, stage, 0, attr.count * 12);
+    shared.device.queue.submit([enc.finish()]);
+    await stage.mapAsync(1);
+    const drawn = new Float32Array(stage.getMappedRange().slice(0));
+    stage.unmap();
+    stage.destroy();
+    const want = cpu.deformF64(pose, params);
+    let rest = 0;
+    for (let i = 0; i < attr.array.length; i++) rest = Math.max(rest, Math.abs(attr.array[i] - Math.fround(m.points[i])));
+    const sphere = target.geometry.boundingSphere;
+    let outside = 0;
+    for (let i = 0; i < want.length; i += 3) outside = Math.max(outside, Math.hypot(want[i] - sphere.center.x, want[i + 1] - sphere.center.y, want[i + 2] - sphere.center.z) - sphere.radius);
+    return { ok, refusedBefore, deviation: maxDiff(drawn, want) / m.diameter, rest, outside };
+  } finally {
+    rt.dispose();
+    renderer.dispose();
+    canvas.remove();
+    g.dispose();
+    cpu.dispose();
+    target.dispose();
+  }
+}

@@ -129,6 +129,15 @@ test('gpu: the three.js adapter reads back positions and normals; a waiting fram
   assert(r.angle < 1e-3, `GPU normals vs three's computeVertexNormals of the CPU points: ${r.angle} rad`);
 });
 
+test('gpu: with three.js WebGPURenderer on the same device the geometry is drawn from GPU copies of the positions', async () => {
+  const r = await inPage((lib) => lib.webgpuRenderer('torus', 12));
+  assert(r.refusedBefore, 'deformOnGPU took a renderer without the geometry’s buffers');
+  assert(r.ok, 'deformOnGPU refused the WebGPURenderer after a draw');
+  assert(r.deviation <= TOLERANCE, `the vertex buffer vs CPU f64: ${r.deviation.toExponential(2)} of the diameter`);
+  assert(r.rest === 0, `the JavaScript positions changed (${r.rest}): the points went through JavaScript`);
+  assert(r.outside <= 0, `a deformed point is ${r.outside} outside the bounding sphere`);
+});
+
 test('gpu: createDeformer picks the GPU and says so', async () => {
   const r = await inPage((lib) => lib.auto('torus', 50, 2));
   assert(r.backend === 'gpu', `backend ${r.backend} (${r.reason})`);

@@ -12,6 +12,7 @@
  */
 import {
   BufferAttribute,
+  Box3,
   BufferGeometry,
   DataTexture,
   Float32BufferAttribute,
@@ -21,6 +22,7 @@ import {
   Points,
   PointsMaterial,
   RGBAFormat,
+  Sphere,
 } from 'three';
 import { mergeVertices } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import type { CageDeformer, DeformParams } from './deformer.js';
@@ -105,6 +107,36 @@ export class CageMeshDeformer {
     this.gpuWaiting = next;
     if (!this.gpuBusy) void this.gpuLoop(gpu);
     return p;
+  }
+
+  /**
+   * Deforms on the GPU and draws from there, with no round trip through JavaScript, when
+   * `renderer` is a three.js `WebGPURenderer` on the GPU deformer's device (pass the device as
+   * `new WebGPURenderer({ device: gpu.device })`) that has drawn this geometry once: the deformed
+   * positions (and normals, with `indices`) are copied GPU to GPU into the geometry's vertex
+   * buffers. The bounding sphere becomes that of the deformed cage, grown by half (the CPU never
+   * sees the points). Returns `false`, having changed nothing, when the renderer cannot take
+   * the copy (another renderer or device, or nothing drawn yet): call `deformGPU` then.
+   */
+  deformOnGPU(gpu: GPUDeformer, renderer: unknown, deformedCage: ArrayLike<number>, params: DeformParams = {}): boolean {
+    const backend = (renderer as { backend?: { device?: GPUDevice; get?: (o: object) => { buffer?: GPUBuffer } } } | null)?.backend;
+    if (!backend?.get || backend.device !== gpu.device) return false;
+    const pos = this.geometry.getAttribute('position') as BufferAttribute;
+    const nrm = this.geometry.getAttribute('normal') as BufferAttribute | undefined;
+    const target = backend.get(pos).buffer;
+    const bytes = pos.count * 12;
+    if (!target || target.size < bytes || pos.itemSize !== 3 || gpu.count !== pos.count || gpu.dim !== 3) return false;
+    const normals = gpu.normals && nrm ? backend.get(nrm).buffer : undefined;
+    gpu.update(deformedCage, params);
+    const enc = gpu.device.createCommandEncoder();
+    enc.copyBufferToBuffer(gpu.positions, 0, target, 0, bytes);
+    if (normals && gpu.normals && normals.size >= bytes) enc.copyBufferToBuffer(gpu.normals, 0, normals, 0, bytes);
+    gpu.device.queue.submit([enc.finish()]);
+    const box = new Box3().setFromArray(Array.from(deformedCage));
+    const sphere = box.getBoundingSphere(new Sphere());
+    sphere.radius *= 1.5;
+    this.geometry.boundingSphere = sphere;
+    return true;
   }
 
   private gpuBusy = false;
