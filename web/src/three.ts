@@ -6,6 +6,7 @@
  * const target = new CageMeshDeformer(geometry);            // indexes the geometry if needed
  * const deformer = CageDeformer.create(cage, target.restPositions);
  * target.deform(deformer, deformedCage, params);           // or target.apply(await pool.deform(...))
+ * await target.deformGPU(gpu, deformedCage, params);       // a GPUDeformer (somigliana/gpu): positions read back
  * const helper = createCageHelper(cage); scene.add(helper); helper.setPositions(deformedCage);
  * ```
  * @module somigliana/three
