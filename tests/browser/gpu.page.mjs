@@ -513,3 +513,25 @@ export async function webgpuRenderer(name, seed) {
     target.dispose();
   }
 }
+
+/** A triangle index beyond the points is refused naming the triangle, and the shared device
+ * keeps working (no error scope left open, no buffer left behind). */
+export async function badIndices(name, stride) {
+  const m = await model(name, stride);
+  const cpu = CageDeformer.create(m.cage, m.points);
+  const before = shared.counter.live;
+  let refusal = null;
+  try {
+    await GPUDeformer.create(cpu, { device: shared.device, indices: [0, 1, 2, 0, 2, m.points.length / 3] });
+  } catch (e) {
+    refusal = { code: e.code, message: e.message };
+  }
+  const after = shared.counter.live;
+  const g = await GPUDeformer.create(cpu, { device: shared.device });
+  const got = await g.deform(m.cagePos, {});
+  g.dispose();
+  cpu.dispose();
+  let rest = 0;
+  for (let i = 0; i < got.length; i++) rest = Math.max(rest, Math.abs(got[i] - m.points[i]));
+  return { refusal, before, after, rest: rest / m.diameter };
+}

@@ -114,6 +114,13 @@ test('gpu: shards (uneven ranges, and a DeformerPool read back) deform as one de
   assert(r.refusal?.code === 'bad-argument' && /shard 1/.test(r.refusal.message), `gap: ${JSON.stringify(r.refusal)}`);
 });
 
+test('gpu: a triangle index beyond the points is refused, naming the triangle; the device keeps working', async () => {
+  const r = await inPage((lib) => lib.badIndices('torus', 100));
+  assert(r.refusal?.code === 'bad-argument' && /triangle 2 has index \d+/.test(r.refusal.message), `refusal: ${JSON.stringify(r.refusal)}`);
+  assert(r.after === r.before, `${r.after - r.before} buffers left by the refused create`);
+  assert(r.rest <= TOLERANCE, `the rest cage moved the points by ${r.rest} of the diameter`);
+});
+
 test('gpu: the vertex normals of the deformed mesh are the area-weighted normals of its positions', async () => {
   const r = await inPage((lib) => lib.normals('bar', 3));
   assert(r.vertices === 8010, `${r.vertices} vertices`);

@@ -291,11 +291,18 @@ export class GPUDeformer {
       device.pushErrorScope('out-of-memory');
       device.pushErrorScope('validation');
       const t0 = performance.now();
-      g.build(parts, options.indices);
-      await device.queue.onSubmittedWorkDone();
+      let failed: unknown = null;
+      try {
+        g.build(parts, options.indices);
+        await device.queue.onSubmittedWorkDone();
+      } catch (e) {
+        failed = e;
+      }
       (g as { uploadMs: number }).uploadMs = performance.now() - t0;
+      // The scopes are popped whatever happened (a shared device keeps no scope of ours).
       const invalid = await device.popErrorScope();
       const oom = await device.popErrorScope();
+      if (failed) throw failed;
       if (oom) refuse(`the device could not allocate the ${g.bytes} bytes of rows (${g.rowBuffers} buffers of at most ${maxBytes} bytes): ${oom.message}`);
       if (invalid) throw new SomiglianaError('gpu-error', `${C}: ${invalid.message}`);
     } catch (e) {
