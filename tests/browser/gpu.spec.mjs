@@ -146,10 +146,12 @@ test('gpu: with three.js WebGPURenderer on the same device the geometry is drawn
 });
 
 test('gpu: createDeformer picks the GPU and says so', async () => {
-  const r = await inPage((lib) => lib.auto('torus', 50, 2));
-  assert(r.backend === 'gpu', `backend ${r.backend} (${r.reason})`);
-  assert(/^GPU \(.+\)$/.test(r.reason), `reason '${r.reason}'`);
-  assert(r.deviation <= TOLERANCE, `${r.deviation.toExponential(2)} of the diameter`);
+  for (const [name, stride] of [['torus', 50], ['wave2d', 1]]) {
+    const r = await inPage((lib, a) => lib.auto(...a), [name, stride, 2]);
+    assert(r.backend === 'gpu', `${name}: backend ${r.backend} (${r.reason})`);
+    assert(/^GPU \(.+\)$/.test(r.reason), `${name}: reason '${r.reason}'`);
+    assert(r.deviation <= TOLERANCE, `${name}: ${r.deviation.toExponential(2)} of the diameter`);
+  }
 });
 
 test('gpu: 50 create/dispose cycles leave no buffer behind; a disposed deformer refuses to deform', async () => {
