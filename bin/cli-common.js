@@ -39,7 +39,7 @@ export function cageFrom(lib, obj, path) {
     return { dim: 2, positions: reorder(p, loop, 2), faces: null, order: loop };
   }
   if (obj.faces.length === 0) throw new Error(`${path}: a 3D cage needs triangle faces ('f' records); found none`);
-  return { dim: 3, positions: obj.positions, faces: lib.objTriangles(obj), order: null };
+  return { dim: 3, positions: obj.positions, faces: lib.objTriangles(obj), order: null, faceRecord: lib.faceRecords(obj.faces) };
 }
 
 /** Positions in the cage's vertex order (the 2D boundary loop), `dim` per vertex. */
@@ -52,13 +52,14 @@ export function reorder(pos, order, dim) {
   return out;
 }
 
-/** The validated library cage of `c` (from `cageFrom`); errors name the file. */
+/** The validated library cage of `c` (from `cageFrom`); errors name the file and use its 1-based `v` and `f` numbers. */
 export function libraryCage(lib, c, path) {
   try {
     return c.dim === 2 ? lib.Cage.polygon(c.positions) : lib.Cage.mesh(c.positions, c.faces);
   } catch (e) {
-    const where = c.dim === 2 ? '0-based vertex indices in boundary order' : '0-based vertex indices; faces counted after splitting polygons into triangles';
-    throw new Error(`${path}: ${String(e.message).replace(/^Cage\.\w+: /, '')} (${where})`);
+    if (!(e instanceof lib.CageError)) throw e;
+    const origin = { name: path, faceRecord: c.faceRecord, vertexRecord: c.order ?? undefined };
+    throw new Error(lib.describeCageError(e, origin, c.dim === 2 ? null : c.faces, c.positions.length / c.dim).message);
   }
 }
 

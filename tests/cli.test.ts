@@ -129,8 +129,8 @@ describe('CLI errors: non-zero exit and one line naming the file, the line and w
   });
 
   const cages: [string, string, RegExp][] = [
-    ['self-intersecting', 'v 0 0 0\nv 1 1 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n', /edges 0–1 and 2–3 intersect/],
-    ['with a zero-length edge', 'v 0 0 0\nv 2 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3 4\n', /edge 1–2 has zero length/],
+    ['self-intersecting', 'v 0 0 0\nv 1 1 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n', /edges 1–2 and 3–4 intersect .*\(numbered from 1 as in the OBJ file\)/],
+    ['with a zero-length edge', 'v 0 0 0\nv 2 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3 4\n', /edge 2–3 has zero length .*\(numbered from 1 as in the OBJ file\)/],
     ['with two vertices', 'v 0 0 0\nv 2 0 0\nl 1 2 1\n', /2 vertices; at least 3/],
     ['an open polyline', 'v 0 0 0\nv 2 0 0\nv 2 1 0\nl 1 2 3\n', /polyline of a 2D cage must be closed/],
     ['two faces', 'v 0 0 0\nv 2 0 0\nv 2 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n', /one polygon face or one closed 'l' polyline; found 2 faces/],

@@ -189,13 +189,13 @@ describe('CLI errors on 3D inputs: non-zero exit and one stderr line naming the 
 
   it('a cage with a face removed (open edges listed)', () => {
     const r = cli('deform', '--mesh', 'small.obj', '--cage', 'open.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'x.obj');
-    // Face 4 is `f 4 5 7` (1-based): 0-based vertices 3, 4, 6; its neighbours keep the edges.
-    expectOneLine(r, /cage is not closed: 3 edge\(s\) belong to a single face \(4–3, 3–6, 6–4\)/);
+    // The removed face was `f 4 5 7`: its neighbours keep the edges, named by the file's v records.
+    expectOneLine(r, /open\.cage\.obj: cage is not closed: 3 edge\(s\) belong to a single face \(5–4, 4–7, 7–5\) \(numbered from 1 as in the OBJ file\)/);
   });
 
   it('a cage with one face flipped', () => {
     const r = cli('deform', '--mesh', 'small.obj', '--cage', 'flip.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'x.obj');
-    expectOneLine(r, /cage faces 0 and 4 have inconsistent orientation across their shared edge/);
+    expectOneLine(r, /flip\.cage\.obj: cage faces 1 and 5 have inconsistent orientation across their shared edge \(numbered from 1 as in the OBJ file\)/);
   });
 
   it('a deformed cage with another vertex count', () => {

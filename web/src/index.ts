@@ -33,3 +33,5 @@ export { generateCage, generateCageSync, CageGenerationError } from './cagegen.j
 export type { GenerateCageOptions, GeneratedCage } from './cagegen.js';
 export { parseObj, parseObjLine, writeObj, objPositions, objTriangles, ObjError } from './obj.js';
 export type { ObjData, ObjRecord } from './obj.js';
+export { describeCageError, faceRecords } from './cagemessage.js';
+export type { CageOrigin, CageProblem } from './cagemessage.js';
