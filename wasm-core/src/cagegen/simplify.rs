@@ -148,9 +148,10 @@ const EDGE_WEIGHT: f64 = 1e-3;
 /// A changed face's unit normal must keep at least this component along its old one.
 const MIN_NORMAL_COS: f64 = 0.2;
 
-/// A quick rejection before the full pair test (as in Möller's triangle test): the
-/// vertices of `g` that `t` does not share lie strictly on one side of `t`'s plane, farther
-/// than `tol`, so the faces meet at most in what they share.
+/// A quick rejection before the full pair test, after [`one_side`] (the plane test of
+/// Möller's triangle test) failed: a plane through an edge of `t`, perpendicular to `t`,
+/// separates the unshared vertices of `g` from `t` by more than `tol`, so the faces meet at
+/// most in what they share.
 fn separated(pos: &[DVec3], t: [u32; 3], g: [u32; 3], tol: f64) -> bool {
     let (a, b, c) = (pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]);
     let n = (b - a).cross(c - a);
@@ -159,23 +160,7 @@ fn separated(pos: &[DVec3], t: [u32; 3], g: [u32; 3], tol: f64) -> bool {
         return false;
     }
     let n = n / len;
-    let (mut pos_side, mut neg_side) = (0, 0);
-    let mut others = 0;
-    for &w in &g {
-        if t.contains(&w) {
-            continue;
-        }
-        others += 1;
-        let d = n.dot(pos[w as usize] - a);
-        if d > tol {
-            pos_side += 1;
-        } else if d < -tol {
-            neg_side += 1;
-        }
-    }
-    if others > 0 && (pos_side == others || neg_side == others) {
-        return true;
-    }
+    let others = g.iter().filter(|w| !t.contains(w)).count();
     // A plane through an edge of `t`, perpendicular to `t`, with `t` on one side and the
     // unshared vertices of `g` strictly on the other (for faces that are nearly coplanar).
     // With a shared vertex, only the edges of `t` through it can separate.
@@ -568,6 +553,12 @@ impl Simplifier {
         for i in 0..new_tris.len() {
             for j in i + 1..new_tris.len() {
                 let (a, b) = (new_tris[i], new_tris[j]);
+                let (ta, tb) = (self.tri(a), self.tri(b));
+                let na = (ta[1] - ta[0]).cross(ta[2] - ta[0]).normalize_or_zero();
+                let nb = (tb[1] - tb[0]).cross(tb[2] - tb[0]).normalize_or_zero();
+                if one_side(na, ta[0], b, &a, &self.pos, self.tol) || one_side(nb, tb[0], a, &b, &self.pos, self.tol) {
+                    continue;
+                }
                 if !separated(&self.pos, a, b, self.tol)
                     && !separated(&self.pos, b, a, self.tol)
                     && faces_intersect(&self.pos, a.map(|w| w as usize), b.map(|w| w as usize), self.tol)
@@ -604,14 +595,15 @@ impl Simplifier {
             for g in cands {
                 let gf = self.faces[g as usize];
                 let gt = self.tri(gf);
+                if !(gt[0].min(gt[1]).min(gt[2]).cmple(hi).all() && lo.cmple(gt[0].max(gt[1]).max(gt[2])).all()) {
+                    continue;
+                }
                 // Quick plane tests first: the unshared vertices of one face strictly on one
                 // side of the other's plane (normals cached; `g` does not hold the moved vertex).
                 if one_side(nt, tr[0], gf, t, &self.pos, self.tol) || one_side(self.normal[g as usize], gt[0], *t, &gf, &self.pos, self.tol) {
                     continue;
                 }
-                if gt[0].min(gt[1]).min(gt[2]).cmple(hi).all()
-                    && lo.cmple(gt[0].max(gt[1]).max(gt[2])).all()
-                    && !separated(&self.pos, *t, gf, self.tol)
+                if !separated(&self.pos, *t, gf, self.tol)
                     && !separated(&self.pos, gf, *t, self.tol)
                     && faces_intersect(&self.pos, t.map(|w| w as usize), gf.map(|w| w as usize), self.tol)
                 {
