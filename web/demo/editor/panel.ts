@@ -86,6 +86,7 @@ export class Panel {
     const done = (): void => ed.history.settingsDone();
     d.add(ed.params, 'nu', 0, 0.49, 0.01).name('ν (Poisson ratio)').onChange(live).onFinishChange(done);
     d.add(ed.params, 'blend', 0, 1, 0.01).name('blend (local rotations)').onChange(live).onFinishChange(done);
+    d.add(ed.params, 'rotations', { 'per vertex (paper)': 'vertex', 'per point': 'point' }).name('rotations').onChange(live).onFinishChange(done);
     // Bulging needs σ > 0: the menu says so while σ = 0, σ is off without a bulging mode, and
     // picking a mode at σ = 0 sets σ = 1.
     this.controllers.bulging = d

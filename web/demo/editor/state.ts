@@ -1,7 +1,7 @@
 // The editor's shareable state (model, method, parameters, cage pose, camera), its encoding in
 // the URL (`#state=…`, base64url JSON), its autosave in localStorage, and the last imported
 // model kept in IndexedDB.
-import type { Bulging, Method } from '../../src/index.ts';
+import type { Bulging, Method, Rotations } from '../../src/index.ts';
 import type { CageSource, UpAxis } from './models.ts';
 import { decodeAnim } from './poselib.ts';
 import type { AnimState } from './poselib.ts';
@@ -11,6 +11,8 @@ export interface EditorParams {
   blend: number;
   bulging: Bulging;
   sigma: number;
+  /** docs/math.md#point-rotations; absent: the paper's vertex rotations. */
+  rotations?: Rotations;
 }
 
 export interface EditorState {
@@ -89,6 +91,7 @@ export function decodeState(text: string, fallback: EditorState): EditorState {
       blend: Math.min(1, Math.max(0, num(p.blend, fallback.params.blend))),
       bulging: BULGING.includes(p.bulging as Bulging) ? (p.bulging as Bulging) : fallback.params.bulging,
       sigma: Math.max(0, num(p.sigma, fallback.params.sigma)),
+      rotations: p.rotations === 'point' ? 'point' : 'vertex',
     },
     cage: Array.isArray(o.cage) ? o.cage.filter((e) => Array.isArray(e) && e.length === 4 && e.every((x) => typeof x === 'number' && Number.isFinite(x))) : [],
     camera: Array.isArray(o.camera) && o.camera.length === 6 && o.camera.every((x) => Number.isFinite(x)) ? (o.camera as EditorState['camera']) : null,

@@ -27,7 +27,7 @@ export function snapshot(ed: Editor): Snapshot {
 export function settingsDiffer(a: Snapshot, b: Snapshot): boolean {
   const p = a.params;
   const q = b.params;
-  return a.method !== b.method || a.compare !== b.compare || p.nu !== q.nu || p.blend !== q.blend || p.bulging !== q.bulging || p.sigma !== q.sigma;
+  return a.method !== b.method || a.compare !== b.compare || p.nu !== q.nu || p.blend !== q.blend || p.bulging !== q.bulging || p.sigma !== q.sigma || (p.rotations ?? 'vertex') !== (q.rotations ?? 'vertex');
 }
 
 /** Puts a step back: parameters (and the panel), the deformers (their pools are usually kept), the pose. */
