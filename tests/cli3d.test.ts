@@ -193,6 +193,27 @@ describe('CLI errors on 3D inputs: non-zero exit and one stderr line naming the 
     expectOneLine(r, /open\.cage\.obj: cage is not closed: 3 edge\(s\) belong to a single face \(5–4, 4–7, 7–5\) \(numbered from 1 as in the OBJ file\)/);
   });
 
+  it('a cage of two overlapping parts (faces named 1-based, as the library names them 0-based)', () => {
+    // The bar's cage and a copy shifted by a third of its size: one OBJ with both parts.
+    const c = cageOf(CAGE);
+    const n = c.positions.length / 3;
+    const shifted = Array.from(c.positions, (x, i) => (i % 3 === 1 ? x + 0.1 : x + 0.3));
+    const text = [...Array.from({ length: 2 * n }, (_, i) => `v ${(i < n ? Array.from(c.positions.subarray(3 * i, 3 * i + 3)) : shifted.slice(3 * (i - n), 3 * (i - n) + 3)).join(' ')}`),
+      ...Array.from({ length: (2 * c.faces.length) / 3 }, (_, k) => `f ${[0, 1, 2].map((j) => (k < c.faces.length / 3 ? c.faces[3 * k + j] : c.faces[3 * (k - c.faces.length / 3) + j] + n) + 1).join(' ')}`)].join('\n');
+    write('two.cage.obj', text);
+    const r = cli('deform', '--mesh', 'small.obj', '--cage', 'two.cage.obj', '--deformed-cage', 'two.cage.obj', '--out', 'x.obj');
+    expectOneLine(r, /two\.cage\.obj: cage faces intersect: \d+ pair\(s\) of faces .*\(numbered from 1 as in the OBJ file\)/);
+    let libMessage = '';
+    try {
+      Cage.mesh([...c.positions, ...shifted], [...c.faces, ...c.faces.map((i) => i + n)]);
+    } catch (e) {
+      libMessage = (e as Error).message;
+    }
+    const pairs = (m: string) => [...m.matchAll(/(\d+) and (\d+)/g)].map((x) => [Number(x[1]), Number(x[2])]);
+    expect(pairs(libMessage).length).toBeGreaterThan(0);
+    expect(pairs(r.err)).toEqual(pairs(libMessage).map(([a, b]) => [a + 1, b + 1]));
+  });
+
   it('a cage with one face flipped', () => {
     const r = cli('deform', '--mesh', 'small.obj', '--cage', 'flip.cage.obj', '--deformed-cage', 'bend.obj', '--out', 'x.obj');
     expectOneLine(r, /flip\.cage\.obj: cage faces 1 and 5 have inconsistent orientation across their shared edge \(numbered from 1 as in the OBJ file\)/);
