@@ -27,8 +27,8 @@ export interface ImportChoice extends AutoCageOptions {
 
 const cancelled = (e: unknown): boolean => e instanceof SomiglianaError && e.code === 'cancelled';
 
-/** Reads the mesh and makes its model: with the cage file, else an automatic or box cage. Null when cancelled. */
-async function makeModel(c: ImportChoice): Promise<Model | null> {
+/** Reads the mesh and makes its model: with the cage file, else an automatic or box cage (said in `said`). Null when cancelled. */
+async function makeModel(c: ImportChoice, said: string[]): Promise<Model | null> {
   const name = c.mesh.name;
   const raw = await readMeshFile(c.mesh);
   const mesh: MeshArrays = { ...raw, positions: fromUp(raw.positions, c.up) };
@@ -46,10 +46,10 @@ async function makeModel(c: ImportChoice): Promise<Model | null> {
       if (cancelled(e)) return null;
       throw e;
     }
-    notice(`${name}: an automatic cage of ${cage.faces.length / 3} faces was made (Cage panel: face count and offset).`, 6000);
+    said.push(`${name}: an automatic cage of ${cage.faces.length / 3} faces was made (Cage panel: face count and offset).`);
     return customModel(name, mesh, cage, { up: c.up, origin: { name: `the automatic cage of ${name}` }, source: { kind: 'auto', ...options } });
   }
-  notice(`${name}: no cage given; a box cage was made around it. Name a cage file in the import dialog to use your own.`, 8000);
+  said.push(`${name}: no cage given; a box cage was made around it. Name a cage file in the import dialog to use your own.`);
   return customModel(name, mesh, boxCage(mesh.positions), { up: c.up, origin: { name: `the box cage of ${name}` }, source: { kind: 'box' } });
 }
 
@@ -57,10 +57,13 @@ async function makeModel(c: ImportChoice): Promise<Model | null> {
 export async function importModel(ed: Editor, c: ImportChoice): Promise<void> {
   clearError();
   clearNotices();
-  const model = await makeModel(c);
+  const said: string[] = [];
+  const model = await makeModel(c, said);
   if (!model) return notice('Automatic cage cancelled; the model is unchanged.', 4000);
-  if (model.cage.reoriented) notice(`${model.origin.name}: ${model.cage.warnings.join('; ')}.`, 8000);
+  if (model.cage.reoriented) said.push(`${model.origin.name}: ${model.cage.warnings.join('; ')}.`);
   await ed.setModel(model);
+  // Said once the model shows (a long precompute would outlast the notices).
+  for (const text of said) notice(text, 8000);
   ed.persist(model);
 }
 

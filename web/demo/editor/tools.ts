@@ -293,6 +293,8 @@ export class Tools {
       ed.needsRender = true;
     };
     const f = gui.addFolder('Tools');
+    // Shown after the Selection folder, where the selection's tools are looked for.
+    gui.folders.find((g) => g._title === 'Selection')?.domElement.after(f.domElement);
     f.add(this.settings, 'soft', 0, 1, 0.01).name('soft selection radius').onChange(redraw);
     f.add(this.settings, 'mirror').name('X-mirror');
     f.add(this.settings, 'pivot', { 'selection centre': 'centre', 'individual groups': 'individual', '3D cursor': 'cursor' }).name('pivot').onChange(() => this.showCursor());
