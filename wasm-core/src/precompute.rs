@@ -35,6 +35,9 @@ pub struct Precompute {
     done: usize,
     scratch_v: Vec<f64>,
     scratch_f: Vec<f64>,
+    /// The second point's scratch of the two-point 3D Somigliana path.
+    scratch_v2: Vec<f64>,
+    scratch_f2: Vec<f64>,
     /// Stored position of each logical number of a row ([`row_order`]).
     order: Vec<u32>,
     /// 3D Somigliana: the cage's point-independent data (face geometry, edge table).
@@ -78,6 +81,26 @@ pub fn check_points(cage: &AnyCage, method: Method, points: &[f64], offset: usiz
         }
     }
     Ok(())
+}
+
+/// Stores the coordinates of point `i` (vertex numbers `v`, face numbers `f`, in logical
+/// order) into its row of `data` at the positions `order` gives.
+#[inline]
+fn write_row(data: &mut Data, order: &[u32], n: usize, i: usize, v: &[f64], f: &[f64]) {
+    match data {
+        Data::F32(out) => {
+            let row = &mut out[i * n..(i + 1) * n];
+            for (&j, x) in order.iter().zip(v.iter().chain(f.iter())) {
+                row[j as usize] = *x as f32;
+            }
+        }
+        Data::F64(out) => {
+            let row = &mut out[i * n..(i + 1) * n];
+            for (&j, x) in order.iter().zip(v.iter().chain(f.iter())) {
+                row[j as usize] = *x;
+            }
+        }
+    }
 }
 
 impl Precompute {
@@ -135,6 +158,8 @@ impl Precompute {
             done: 0,
             scratch_v: vec![0.0; vlen],
             scratch_f: vec![0.0; flen],
+            scratch_v2: vec![0.0; vlen],
+            scratch_f2: vec![0.0; flen],
             order: row_order(layout.sections()),
             prep3: match (cage, method) {
                 (AnyCage::D3(c), Method::Somigliana) => Some(somigliana3::Prepared::new(&c.verts, &c.faces)),
@@ -153,7 +178,19 @@ impl Precompute {
         let d = self.cage.dim();
         let n = self.coords.layout.row_len();
         let end = (self.done + max_points).min(self.coords.count);
-        for i in self.done..end {
+        let mut start = self.done;
+        if let (AnyCage::D3(c), Some(prep)) = (&self.cage, self.prep3.as_mut()) {
+            // 3D Somigliana: two points at a time in the two lanes of the arithmetic.
+            while start + 2 <= end {
+                let (i, j) = (start, start + 1);
+                let x = [DVec3::new(self.points[3 * i], self.points[3 * i + 1], self.points[3 * i + 2]), DVec3::new(self.points[3 * j], self.points[3 * j + 1], self.points[3 * j + 2])];
+                somigliana3::somigliana3_points2_with(prep, &c.faces, x, [&mut self.scratch_v, &mut self.scratch_v2], [&mut self.scratch_f, &mut self.scratch_f2]);
+                write_row(&mut self.coords.data, &self.order, n, i, &self.scratch_v, &self.scratch_f);
+                write_row(&mut self.coords.data, &self.order, n, j, &self.scratch_v2, &self.scratch_f2);
+                start += 2;
+            }
+        }
+        for i in start..end {
             let p = &self.points[i * d..(i + 1) * d];
             let (v, f) = (&mut self.scratch_v, &mut self.scratch_f);
             match (&self.cage, self.coords.layout.method) {
@@ -169,21 +206,7 @@ impl Precompute {
                 }
                 (AnyCage::D3(c), Method::Mvc) => mvc3::mvc3_point(&c.verts, &c.faces, DVec3::new(p[0], p[1], p[2]), v),
             }
-            let order = &self.order;
-            match &mut self.coords.data {
-                Data::F32(out) => {
-                    let row = &mut out[i * n..(i + 1) * n];
-                    for (&j, x) in order.iter().zip(v.iter().chain(f.iter())) {
-                        row[j as usize] = *x as f32;
-                    }
-                }
-                Data::F64(out) => {
-                    let row = &mut out[i * n..(i + 1) * n];
-                    for (&j, x) in order.iter().zip(v.iter().chain(f.iter())) {
-                        row[j as usize] = *x;
-                    }
-                }
-            }
+            write_row(&mut self.coords.data, &self.order, n, i, v, f);
         }
         self.done = end;
         self.coords.count - self.done

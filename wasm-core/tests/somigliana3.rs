@@ -590,3 +590,46 @@ fn a_single_triangle_at_1e_6_seed_0x66() {
         assert!(ev < 1e-8 && ef < 1e-8, "{x:?}: {ev:.2e} {ef:.2e}");
     }
 }
+
+/// Two points at once (the lanes of `somigliana3_points2_with`) give bit for bit what one
+/// point at a time gives, for points deep inside, near faces, edges and vertices, and for the
+/// same point in both lanes.
+#[test]
+fn two_points_at_once_match_one_at_a_time_bit_for_bit() {
+    use somigliana_core::coords::somigliana3::{somigliana3_point_with, somigliana3_points2_with, Prepared};
+    let mut rng = Rng(0x2a2a);
+    for cage in [shapes3::icosphere(1), shapes3::l_block(1), shapes3::bar_cage()] {
+        let (nv, nf) = (cage.verts.len(), cage.faces.len());
+        let mut prep = Prepared::new(&cage.verts, &cage.faces);
+        let (lo, hi) = common::bounds3(&cage.verts);
+        let mut pts = Vec::new();
+        while pts.len() < 60 {
+            let x = rng.vec_in(lo, hi);
+            if cage.contains(x) {
+                pts.push(x);
+            }
+        }
+        for delta in [1e-2, 1e-6, 1e-10] {
+            for _ in 0..10 {
+                pts.push(shapes3::near_face_point(&cage, &mut rng, delta));
+            }
+        }
+        pts.push(pts[0]);
+        let one = |prep: &mut Prepared, x: DVec3| {
+            let (mut v, mut f) = (vec![0.0; VERTEX_STRIDE * nv], vec![0.0; FACE_STRIDE * nf]);
+            somigliana3_point_with(prep, &cage.faces, x, &mut v, &mut f);
+            (v, f)
+        };
+        for w in pts.windows(2) {
+            let (mut v0, mut f0) = (vec![1.0; VERTEX_STRIDE * nv], vec![1.0; FACE_STRIDE * nf]);
+            let (mut v1, mut f1) = (vec![1.0; VERTEX_STRIDE * nv], vec![1.0; FACE_STRIDE * nf]);
+            somigliana3_points2_with(&mut prep, &cage.faces, [w[0], w[1]], [&mut v0, &mut v1], [&mut f0, &mut f1]);
+            let bits = |a: &[f64]| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for (k, (v, f)) in [(v0, f0), (v1, f1)].into_iter().enumerate() {
+                let (ev, ef) = one(&mut prep, w[k]);
+                assert_eq!(bits(&v), bits(&ev), "vertex numbers of {:?} (lane {k})", w[k]);
+                assert_eq!(bits(&f), bits(&ef), "face numbers of {:?} (lane {k})", w[k]);
+            }
+        }
+    }
+}

@@ -5,6 +5,7 @@
 
 pub mod green2;
 pub mod green3;
+pub mod lane2;
 pub mod mvc2;
 pub mod mvc3;
 pub mod segment;

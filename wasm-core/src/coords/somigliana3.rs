@@ -58,6 +58,7 @@
 //!   Biomed. Eng. 30(2), 1983.
 
 use crate::kernels::kelvin::traction_factors;
+use crate::coords::lane2::{Lane, F2};
 use glam::{DMat3, DVec3};
 use std::f64::consts::PI;
 
@@ -111,25 +112,34 @@ impl FaceGeometry {
     }
 }
 
-/// Contribution of one triangle to the coordinates of one point.
+/// Contribution of one triangle to the coordinates of one point (`T = f64`) or of two points
+/// at once (`T = F2`, one per lane).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct FaceContribution {
+pub struct FaceContribution<T = f64> {
     /// Per corner: `[Qxx, Qyy, Qzz, Qxy, Qxz, Qyz, wx, wy, wz]` of `∫_t φ_corner …`.
-    pub corner: [[f64; 9]; 3],
+    pub corner: [[T; 9]; 3],
     /// `a = ∫_t 1/r`.
-    pub a: f64,
-    /// `g = ∫_t r (r·n)/r³`.
-    pub g: DVec3,
+    pub a: T,
+    /// `g = ∫_t r (r·n)/r³`, `[x, y, z]`.
+    pub g: [T; 3],
 }
 
 /// Symmetric 2×2 matrix stored as `[s11, s12, s22]`.
-type Sym2 = [f64; 3];
+type Sym2<T = f64> = [T; 3];
 
 #[inline(always)]
-fn axpy3(acc: &mut Sym2, a: f64, m: &Sym2) {
+fn axpy3<T: Lane>(acc: &mut Sym2<T>, a: T, m: &Sym2) {
     acc[0] += a * m[0];
     acc[1] += a * m[1];
     acc[2] += a * m[2];
+}
+
+/// `acc += a m` for a constant `a` and a point-dependent `m`.
+#[inline(always)]
+fn axpy3c<T: Lane>(acc: &mut Sym2<T>, a: f64, m: &Sym2<T>) {
+    acc[0] += m[0] * a;
+    acc[1] += m[1] * a;
+    acc[2] += m[2] * a;
 }
 
 /// `E10 = ∫ dl / r` and `z` with `E30 = z / (r_P r_Q)`, for the edge `[l_p, l_q]`,
@@ -159,42 +169,42 @@ fn edge_log(lp: f64, lq: f64, len: f64, d2: f64, rp: f64, rq: f64, e11: f64) -> 
 /// not lie on the closed triangle.
 #[inline]
 pub fn face_contribution(f: &FaceGeometry, x: DVec3) -> FaceContribution {
-    face_contribution_by(f, x, &mut NoEdgeCache)
+    face_contribution_by(f, [x.x, x.y, x.z], &mut NoEdgeCache)
 }
 
 /// Where a face finds `(E10, z)` of its edges, which are the same for the two faces of an
 /// edge whatever its direction (`E10 = ∫ dl/r`, `E30 = z/(r_P r_Q) = ∫ dl/r³`).
-trait EdgeCache {
-    fn get(&mut self, e: usize) -> Option<(f64, f64)>;
-    fn put(&mut self, e: usize, v: (f64, f64));
+trait EdgeCache<T> {
+    fn get(&mut self, e: usize) -> Option<(T, T)>;
+    fn put(&mut self, e: usize, v: (T, T));
 }
 
 struct NoEdgeCache;
 
-impl EdgeCache for NoEdgeCache {
+impl<T> EdgeCache<T> for NoEdgeCache {
     #[inline(always)]
-    fn get(&mut self, _: usize) -> Option<(f64, f64)> {
+    fn get(&mut self, _: usize) -> Option<(T, T)> {
         None
     }
     #[inline(always)]
-    fn put(&mut self, _: usize, _: (f64, f64)) {}
+    fn put(&mut self, _: usize, _: (T, T)) {}
 }
 
 /// The edges of one face in a point's memo of [`Prepared`]: the first face of an edge (in
 /// face order) computes its integrals, the later one reads them.
-struct FaceEdges<'a> {
+struct FaceEdges<'a, T> {
     edges: &'a [FaceEdge; 3],
-    memo: &'a mut [(f64, f64)],
+    memo: &'a mut [(T, T)],
 }
 
-impl EdgeCache for FaceEdges<'_> {
+impl<T: Copy> EdgeCache<T> for FaceEdges<'_, T> {
     #[inline(always)]
-    fn get(&mut self, e: usize) -> Option<(f64, f64)> {
+    fn get(&mut self, e: usize) -> Option<(T, T)> {
         let FaceEdge { id, first } = self.edges[e];
         (!first).then(|| self.memo[id as usize])
     }
     #[inline(always)]
-    fn put(&mut self, e: usize, v: (f64, f64)) {
+    fn put(&mut self, e: usize, v: (T, T)) {
         self.memo[self.edges[e].id as usize] = v;
     }
 }
@@ -206,35 +216,54 @@ struct FaceEdge {
     first: bool,
 }
 
-/// [`face_contribution`] with the edge integrals looked up in (and added to) `cache`.
+#[inline(always)]
+fn dot<T: Lane>(a: &[T; 3], b: DVec3) -> T {
+    a[0] * b.x + a[1] * b.y + a[2] * b.z
+}
+
+#[inline(always)]
+fn dot_t<T: Lane>(a: &[T; 3], b: &[T; 3]) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `u a + v b + w c` for constant vectors and point-dependent weights, component `i`.
+#[inline(always)]
+fn comb<T: Lane>(a: DVec3, u: T, b: DVec3, v: T, c: DVec3, w: T) -> [T; 3] {
+    [u * a.x + v * b.x + w * c.x, u * a.y + v * b.y + w * c.y, u * a.z + v * b.z + w * c.z]
+}
+
+/// [`face_contribution`] with the edge integrals looked up in (and added to) `cache`, for
+/// one point (`T = f64`) or two (`T = F2`; the same operations in the same order per lane).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // corner and edge indices are the mathematics' own
-fn face_contribution_by(f: &FaceGeometry, x: DVec3, cache: &mut impl EdgeCache) -> FaceContribution {
-    let r = [f.p[0] - x, f.p[1] - x, f.p[2] - x];
-    let rl = [r[0].length(), r[1].length(), r[2].length()];
-    let h = r[0].dot(f.n);
+fn face_contribution_by<T: Lane>(f: &FaceGeometry, x: [T; 3], cache: &mut impl EdgeCache<T>) -> FaceContribution<T> {
+    let rel = |p: DVec3| [T::splat(p.x) - x[0], T::splat(p.y) - x[1], T::splat(p.z) - x[2]];
+    let r = [rel(f.p[0]), rel(f.p[1]), rel(f.p[2])];
+    let rl = [dot_t(&r[0], &r[0]).sqrt(), dot_t(&r[1], &r[1]).sqrt(), dot_t(&r[2], &r[2]).sqrt()];
+    let h = dot(&r[0], f.n);
     // In-plane coordinates of the corners relative to the foot of x.
     let q = [
-        [r[0].dot(f.e1), r[0].dot(f.e2)],
-        [r[1].dot(f.e1), r[1].dot(f.e2)],
-        [r[2].dot(f.e1), r[2].dot(f.e2)],
+        [dot(&r[0], f.e1), dot(&r[0], f.e2)],
+        [dot(&r[1], f.e1), dot(&r[1], f.e2)],
+        [dot(&r[2], f.e1), dot(&r[2], f.e2)],
     ];
     // Signed solid angle, Van Oosterom–Strackee; det[r0 r1 r2] = 2A h.
     let den = rl[0] * rl[1] * rl[2]
-        + r[0].dot(r[1]) * rl[2]
-        + r[1].dot(r[2]) * rl[0]
-        + r[2].dot(r[0]) * rl[1];
-    let omega = 2.0 * (f.two_area * h).atan2(den);
+        + dot_t(&r[0], &r[1]) * rl[2]
+        + dot_t(&r[1], &r[2]) * rl[0]
+        + dot_t(&r[2], &r[0]) * rl[1];
+    let omega = (h * f.two_area).atan2(den) * 2.0;
 
-    let mut se10 = 0.0; // Σ s E10
-    let mut ve10 = [0.0; 2]; // Σ m E10
-    let mut g2acc: Sym2 = [0.0; 3]; // Σ s E10 mm + E11 sym(m tᵀ)
-    let mut se30 = 0.0; // Σ s E30
-    let mut ve30 = [0.0; 2]; // Σ m E30
-    let mut r2acc: Sym2 = [0.0; 3]; // Σ s E30 mm + E31 sym(m tᵀ)
-    let mut r3x: Sym2 = [0.0; 3]; // Σ m_x ∫_e ρρᵀ/r³
-    let mut r3y: Sym2 = [0.0; 3]; // Σ m_y ∫_e ρρᵀ/r³
-    let mut s_edge = [0.0; 3];
+    let zero = T::splat(0.0);
+    let mut se10 = zero; // Σ s E10
+    let mut ve10 = [zero; 2]; // Σ m E10
+    let mut g2acc: Sym2<T> = [zero; 3]; // Σ s E10 mm + E11 sym(m tᵀ)
+    let mut se30 = zero; // Σ s E30
+    let mut ve30 = [zero; 2]; // Σ m E30
+    let mut r2acc: Sym2<T> = [zero; 3]; // Σ s E30 mm + E31 sym(m tᵀ)
+    let mut r3x: Sym2<T> = [zero; 3]; // Σ m_x ∫_e ρρᵀ/r³
+    let mut r3y: Sym2<T> = [zero; 3]; // Σ m_y ∫_e ρρᵀ/r³
+    let mut s_edge = [zero; 3];
     for e in 0..3 {
         let ip = (e + 1) % 3;
         let iq = (e + 2) % 3;
@@ -247,16 +276,16 @@ fn face_contribution_by(f: &FaceGeometry, x: DVec3, cache: &mut impl EdgeCache) 
         let lq = lp + len;
         let (rp, rq) = (rl[ip], rl[iq]);
         let d2 = s * s + h * h;
-        let e11 = len * (lp + lq) / (rp + rq);
+        let e11 = (lp + lq) * len / (rp + rq);
         let (e10, z) = match cache.get(e) {
             Some(v) => v,
             None => {
-                let v = edge_log(lp, lq, len, d2, rp, rq, e11);
+                let v = T::map7([lp, lq, T::splat(len), d2, rp, rq, e11], |[lp, lq, len, d2, rp, rq, e11]| edge_log(lp, lq, len, d2, rp, rq, e11));
                 cache.put(e, v);
                 v
             }
         };
-        let inv_rr = 1.0 / (rp * rq);
+        let inv_rr = T::splat(1.0) / (rp * rq);
         let e30 = z * inv_rr;
         let e31 = e11 * inv_rr;
         let e32 = e10 - d2 * e30;
@@ -265,84 +294,81 @@ fn face_contribution_by(f: &FaceGeometry, x: DVec3, cache: &mut impl EdgeCache) 
         let tt: Sym2 = [tx * tx, tx * ty, ty * ty];
 
         se10 += s * e10;
-        ve10[0] += mx * e10;
-        ve10[1] += my * e10;
+        ve10[0] += e10 * mx;
+        ve10[1] += e10 * my;
         axpy3(&mut g2acc, s * e10, &mm);
         axpy3(&mut g2acc, e11, &mt);
 
         se30 += s * e30;
-        ve30[0] += mx * e30;
-        ve30[1] += my * e30;
+        ve30[0] += e30 * mx;
+        ve30[1] += e30 * my;
         axpy3(&mut r2acc, s * e30, &mm);
         axpy3(&mut r2acc, e31, &mt);
 
         // ∫_e ρρᵀ/r³ dl = s² E30 mm + 2 s E31 sym(m tᵀ) + E32 ttᵀ
-        let mut me: Sym2 = [0.0; 3];
+        let mut me: Sym2<T> = [zero; 3];
         axpy3(&mut me, s * s * e30, &mm);
-        axpy3(&mut me, 2.0 * s * e31, &mt);
+        axpy3(&mut me, s * 2.0 * e31, &mt);
         axpy3(&mut me, e32, &tt);
-        axpy3(&mut r3x, mx, &me);
-        axpy3(&mut r3y, my, &me);
+        axpy3c(&mut r3x, mx, &me);
+        axpy3c(&mut r3y, my, &me);
     }
 
     // Moments (in the face frame).
     let m1 = se10 - h * omega; // ∫ 1/r
     let g1 = [-ve10[0], -ve10[1]]; // ∫ ρ/r³
-    let g2: Sym2 = [m1 - g2acc[0], -g2acc[1], m1 - g2acc[2]]; // ∫ ρρᵀ/r³
+    let g2: Sym2<T> = [m1 - g2acc[0], -g2acc[1], m1 - g2acc[2]]; // ∫ ρρᵀ/r³
     let third = 1.0 / 3.0;
     let p0 = (h * se30 + omega) * third; // h³ ∫ 1/r⁵
     let c1 = -h * h * third;
     let r1 = [c1 * ve30[0], c1 * ve30[1]]; // h² ∫ ρ/r⁵
-    let r2: Sym2 = [
+    let r2: Sym2<T> = [
         (omega - h * r2acc[0]) * third,
         (-h * r2acc[1]) * third,
         (omega - h * r2acc[2]) * third,
     ]; // h ∫ ρρᵀ/r⁵
     let h3 = h * third;
     // h ∫ ρ_x ρρᵀ/r⁵ and h ∫ ρ_y ρρᵀ/r⁵
-    let t3x: Sym2 = [h3 * (2.0 * g1[0] - r3x[0]), h3 * (g1[1] - r3x[1]), h3 * (-r3x[2])];
-    let t3y: Sym2 = [h3 * (-r3y[0]), h3 * (g1[0] - r3y[1]), h3 * (2.0 * g1[1] - r3y[2])];
+    let t3x: Sym2<T> = [h3 * (g1[0] * 2.0 - r3x[0]), h3 * (g1[1] - r3x[1]), h3 * (-r3x[2])];
+    let t3y: Sym2<T> = [h3 * (-r3y[0]), h3 * (g1[0] - r3y[1]), h3 * (g1[1] * 2.0 - r3y[2])];
 
     let (e1, e2, n) = (f.e1, f.e2, f.n);
-    let mut out = FaceContribution {
-        a: m1,
-        g: (n * omega + e1 * g1[0] + e2 * g1[1]) * h,
-        ..Default::default()
-    };
+    let gw = comb(n, omega, e1, g1[0], e2, g1[1]);
+    let mut out = FaceContribution { a: m1, g: [gw[0] * h, gw[1] * h, gw[2] * h], corner: [[zero; 9]; 3] };
     for j in 0..3 {
         // Hat function of corner j: φ_j = β + g·ρ, from the opposite edge j.
         let k = f.len[j] * f.inv_two_area;
         let beta = s_edge[j] * k;
         let [tx, ty] = f.t[j];
         let (gx, gy) = (-ty * k, tx * k);
-        let qnn = beta * p0 + h * (gx * r1[0] + gy * r1[1]);
+        let qnn = beta * p0 + h * (r1[0] * gx + r1[1] * gy);
         let v = [
             beta * r1[0] + h * (r2[0] * gx + r2[1] * gy),
             beta * r1[1] + h * (r2[1] * gx + r2[2] * gy),
         ];
         let s = [
-            beta * r2[0] + gx * t3x[0] + gy * t3y[0],
-            beta * r2[1] + gx * t3x[1] + gy * t3y[1],
-            beta * r2[2] + gx * t3x[2] + gy * t3y[2],
+            beta * r2[0] + t3x[0] * gx + t3y[0] * gy,
+            beta * r2[1] + t3x[1] * gx + t3y[1] * gy,
+            beta * r2[2] + t3x[2] * gx + t3y[2] * gy,
         ];
         let u = [
             beta * g1[0] + g2[0] * gx + g2[1] * gy,
             beta * g1[1] + g2[1] * gx + g2[2] * gy,
         ];
         // World Q = F Ql Fᵀ with F = [e1 e2 n], Ql = [[s11 s12 v1], [s12 s22 v2], [v1 v2 qnn]].
-        let c0 = e1 * s[0] + e2 * s[1] + n * v[0]; // F Ql e_1
-        let c1v = e1 * s[1] + e2 * s[2] + n * v[1]; // F Ql e_2
-        let c2 = e1 * v[0] + e2 * v[1] + n * qnn; // F Ql e_3
+        let c0 = comb(e1, s[0], e2, s[1], n, v[0]); // F Ql e_1
+        let c1v = comb(e1, s[1], e2, s[2], n, v[1]); // F Ql e_2
+        let c2 = comb(e1, v[0], e2, v[1], n, qnn); // F Ql e_3
         // Q = c0 e1ᵀ + c1 e2ᵀ + c2 nᵀ
-        let qxx = c0.x * e1.x + c1v.x * e2.x + c2.x * n.x;
-        let qyy = c0.y * e1.y + c1v.y * e2.y + c2.y * n.y;
-        let qzz = c0.z * e1.z + c1v.z * e2.z + c2.z * n.z;
-        let qxy = c0.x * e1.y + c1v.x * e2.y + c2.x * n.y;
-        let qxz = c0.x * e1.z + c1v.x * e2.z + c2.x * n.z;
-        let qyz = c0.y * e1.z + c1v.y * e2.z + c2.y * n.z;
+        let qxx = c0[0] * e1.x + c1v[0] * e2.x + c2[0] * n.x;
+        let qyy = c0[1] * e1.y + c1v[1] * e2.y + c2[1] * n.y;
+        let qzz = c0[2] * e1.z + c1v[2] * e2.z + c2[2] * n.z;
+        let qxy = c0[0] * e1.y + c1v[0] * e2.y + c2[0] * n.y;
+        let qxz = c0[0] * e1.z + c1v[0] * e2.z + c2[0] * n.z;
+        let qyz = c0[1] * e1.z + c1v[1] * e2.z + c2[1] * n.z;
         // w = (u × n) lifted: (u_y e1 − u_x e2)
-        let w = e1 * u[1] - e2 * u[0];
-        out.corner[j] = [qxx, qyy, qzz, qxy, qxz, qyz, w.x, w.y, w.z];
+        let w = [u[1] * e1.x - u[0] * e2.x, u[1] * e1.y - u[0] * e2.y, u[1] * e1.z - u[0] * e2.z];
+        out.corner[j] = [qxx, qyy, qzz, qxy, qxz, qyz, w[0], w[1], w[2]];
     }
     out
 }
@@ -412,6 +438,8 @@ pub struct Prepared {
     face_edges: Vec<[FaceEdge; 3]>,
     /// `(E10, z)` per edge for the current point, written by the edge's first face.
     memo: Vec<(f64, f64)>,
+    /// The same for the current two points ([`somigliana3_points2_with`]).
+    memo2: Vec<(F2, F2)>,
 }
 
 impl Prepared {
@@ -433,6 +461,7 @@ impl Prepared {
             geoms: faces.iter().map(|f| FaceGeometry::new(verts[f[0]], verts[f[1]], verts[f[2]])).collect(),
             face_edges,
             memo: vec![(0.0, 0.0); ids.len()],
+            memo2: vec![(F2::splat(0.0), F2::splat(0.0)); ids.len()],
         }
     }
 }
@@ -455,7 +484,7 @@ pub fn somigliana3_point_with(
     vert_out.fill(0.0);
     for (k, fc) in faces.iter().enumerate() {
         let mut edges = FaceEdges { edges: &prep.face_edges[k], memo: &mut prep.memo };
-        let c = face_contribution_by(&prep.geoms[k], x, &mut edges);
+        let c = face_contribution_by(&prep.geoms[k], [x.x, x.y, x.z], &mut edges);
         for j in 0..3 {
             let o = &mut vert_out[VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE];
             for (oi, ci) in o.iter_mut().zip(&c.corner[j]) {
@@ -463,7 +492,48 @@ pub fn somigliana3_point_with(
             }
         }
         face_out[FACE_STRIDE * k..FACE_STRIDE * k + FACE_STRIDE]
-            .copy_from_slice(&[c.a, c.g.x, c.g.y, c.g.z]);
+            .copy_from_slice(&[c.a, c.g[0], c.g[1], c.g[2]]);
+    }
+}
+
+/// [`somigliana3_point_with`] for two points at once, one per lane of the arithmetic
+/// ([`F2`]: a SIMD vector in wasm): the outputs are bit for bit those of two calls of
+/// [`somigliana3_point_with`] (the same operations in the same order in each lane).
+///
+/// # Panics
+/// If the output slices have the wrong lengths or `prep` was made for other faces.
+pub fn somigliana3_points2_with(
+    prep: &mut Prepared,
+    faces: &[[usize; 3]],
+    x: [DVec3; 2],
+    vert_out: [&mut [f64]; 2],
+    face_out: [&mut [f64]; 2],
+) {
+    assert_eq!(prep.geoms.len(), faces.len(), "prepared for another cage");
+    let [v0, v1] = vert_out;
+    let [f0, f1] = face_out;
+    for f in [&*f0, &*f1] {
+        assert_eq!(f.len(), FACE_STRIDE * faces.len(), "face_out length");
+    }
+    assert!(v0.len().is_multiple_of(VERTEX_STRIDE) && v0.len() == v1.len(), "vert_out length");
+    v0.fill(0.0);
+    v1.fill(0.0);
+    let xs = [F2::new(x[0].x, x[1].x), F2::new(x[0].y, x[1].y), F2::new(x[0].z, x[1].z)];
+    for (k, fc) in faces.iter().enumerate() {
+        let mut edges = FaceEdges { edges: &prep.face_edges[k], memo: &mut prep.memo2 };
+        let c = face_contribution_by(&prep.geoms[k], xs, &mut edges);
+        for j in 0..3 {
+            let at = VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE;
+            let (o0, o1) = (&mut v0[at.clone()], &mut v1[at]);
+            for (i, ci) in c.corner[j].iter().enumerate() {
+                let [a, b] = ci.lanes();
+                o0[i] += a;
+                o1[i] += b;
+            }
+        }
+        let (a, g) = (c.a.lanes(), c.g.map(|v| v.lanes()));
+        f0[FACE_STRIDE * k..FACE_STRIDE * k + FACE_STRIDE].copy_from_slice(&[a[0], g[0][0], g[1][0], g[2][0]]);
+        f1[FACE_STRIDE * k..FACE_STRIDE * k + FACE_STRIDE].copy_from_slice(&[a[1], g[0][1], g[1][1], g[2][1]]);
     }
 }
 
