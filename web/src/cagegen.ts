@@ -106,15 +106,36 @@ export async function generateCage(
   const job = start(positions, indices, options);
   try {
     for (;;) {
-      const done = call(() => job.step(2048));
+      // Slices of about 20 ms, then a report and a turn of the event loop.
+      const t0 = performance.now();
+      let done = false;
+      while (!done && performance.now() - t0 < 20) done = call(() => job.step(256));
       options.onProgress?.(job.progress, job.stage);
       if (done) return finish(job);
-      await new Promise((r) => setTimeout(r, 0));
+      await yieldTask();
       if (options.signal?.aborted) throw cancelled();
     }
   } finally {
     job.free();
   }
+}
+
+/**
+ * Lets the event loop run between slices: `setImmediate` in Node, else a message to oneself
+ * (browsers clamp nested `setTimeout(0)` to 4 ms).
+ */
+function yieldTask(): Promise<void> {
+  const g = globalThis as { setImmediate?: (f: () => void) => void };
+  if (typeof g.setImmediate === 'function') return new Promise((r) => g.setImmediate!(r));
+  if (typeof MessageChannel !== 'function') return new Promise((r) => setTimeout(r, 0));
+  return new Promise((r) => {
+    const ch = new MessageChannel();
+    ch.port1.onmessage = () => {
+      ch.port1.close();
+      r();
+    };
+    ch.port2.postMessage(0);
+  });
 }
 
 /** The same as {@link generateCage} in one synchronous call (blocks; for workers, Node and tests). */
