@@ -7,7 +7,7 @@
 // page, as the other editor suites; WebGL runs on SwiftShader: waits are generous.
 import { test } from '@playwright/test';
 import { join } from 'node:path';
-import { CANVAS_ONLY, assert, baseUrl, decodePng, share, shots, watchErrors } from './kit.mjs';
+import { CANVAS_ONLY, assert, baseUrl, decodePng, pixelDiff, share, shots, watchErrors } from './kit.mjs';
 
 test.describe.configure({ mode: 'serial' });
 
@@ -626,6 +626,23 @@ test('ux: the influence view paints the weight of the selected cage vertex, with
   const img = await shot('ux-influence');
   assert(share(img, isOrange) < 0.01, `the mesh is still orange (${share(img, isOrange)})`);
   await page.screenshot({ path: join(shots, 'ux-influence-page.png') });
+  // Side by side: view B paints Green's φ of the same vertex, with its own range on the bar.
+  await control('side by side').locator('select').selectOption({ label: 'Green' });
+  await page.waitForFunction(() => window.__editor.compare === 'green', null, { timeout: 60_000 });
+  const green = await hook(() => window.__editor.influence('green'));
+  assert(green && green.weights[near] > 4 * green.weights[far], `Green's weight near ${green?.weights[near]}, far ${green?.weights[far]}`);
+  const rows = await page.locator('#influence-bar .bar-row').allTextContents();
+  assert(rows.length === 2 && /^Somigliana/.test(rows[0]) && /^Green/.test(rows[1]) && rows[1].includes(Math.max(...green.weights).toPrecision(3)), `the colour bar rows read ${JSON.stringify(rows)}`);
+  await page.screenshot({ path: join(shots, 'ux-influence-side-by-side.png') });
+  const painted = await shot('ux-influence-b', '#view2');
+  await control('influence of the selected vertex').locator('input').uncheck();
+  await settle();
+  const plainB = await shot('ux-influence-b-off', '#view2');
+  assert(pixelDiff(painted, plainB) > 0.02 * painted.width * painted.height, `view B looks the same painted and not (${pixelDiff(painted, plainB)} pixels differ)`);
+  await control('influence of the selected vertex').locator('input').check();
+  await hook(() => window.__editor.influence());
+  await control('side by side').locator('select').selectOption({ label: 'off' });
+  await page.waitForFunction(() => window.__editor.compare === null);
   await control('influence of the selected vertex').locator('input').uncheck();
   await settle();
   const after = share(await shot('ux-influence-off'), isOrange);

@@ -1,13 +1,15 @@
 // The influence view: the mesh painted with the weight of the selected cage vertex at each mesh
 // point, the magnitude (Euclidean norm) of that vertex's numbers in the point's row of stored
 // coordinates (the library's `CageDeformer.row`: Somigliana's nine ν-free numbers, Green's and
-// mean value's φ), with a colour bar of the value range. The coordinates come from a deformer
-// computed on the page in chunks (the pools' live in their workers), once per model and method.
+// mean value's φ), with a colour bar of the value range; side by side, each view with its own
+// deformer's weights. The coordinates come from a deformer computed on the page in chunks (the
+// pools' live in their workers), once per model and method.
 import { Color, Float32BufferAttribute, MeshStandardMaterial } from 'three';
 import { CageDeformer, SomiglianaError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import type { Editor } from './editor.ts';
 import type { Model } from './models.ts';
+import type { View } from './view.ts';
 import { notice, showError, ui } from './page.ts';
 import { METHOD_NAMES } from './precompute.ts';
 
@@ -23,12 +25,20 @@ export function rampColour(t: number, out = new Color()): Color {
 /** Numbers per cage vertex at the start of a row (docs of the crate's layout module). */
 const VERTEX_STRIDE: Record<Method, number> = { somigliana: 9, green: 1, mvc: 1 };
 
+interface Weights {
+  model: Model;
+  /** Point-major: `data[p · vertices + v]`. */
+  data: Float32Array;
+  vertices: number;
+}
+
 export class Influence {
   on = false;
-  /** Weights, point-major: `weights[p · V + v]`, for `model` and `method`. */
-  private weights: { model: Model; method: Method; data: Float32Array; vertices: number } | null = null;
-  private job: Promise<void> | null = null;
-  private shown = '';
+  /** The weights of each deformer computed for the current model. */
+  private weights = new Map<Method, Weights>();
+  private jobs = new Map<Method, Promise<void>>();
+  /** What each view (A, B) shows, as a key; '' forces a repaint. */
+  private shown = ['', ''];
   private bar: HTMLDivElement;
 
   constructor(private readonly ed: Editor) {
@@ -46,10 +56,10 @@ export class Influence {
     return last;
   }
 
-  /** The painted weights of `vertex` (one per mesh point), or null before they are computed. */
-  column(vertex: number): Float32Array | null {
-    const w = this.weights;
-    if (!w || vertex < 0 || vertex >= w.vertices) return null;
+  /** The weights of `vertex` (one per mesh point) for `method` (default: view A's), or null before they are computed. */
+  column(vertex: number, method: Method = this.ed.method): Float32Array | null {
+    const w = this.weights.get(method);
+    if (!w || w.model !== this.ed.model || vertex < 0 || vertex >= w.vertices) return null;
     const n = w.data.length / w.vertices;
     const out = new Float32Array(n);
     for (let p = 0; p < n; p++) out[p] = w.data[p * w.vertices + vertex];
@@ -59,21 +69,25 @@ export class Influence {
   /** Computed and painted (for the tests: resolves when the colours are on screen or turned off). */
   async ready(): Promise<void> {
     do {
-      await this.job;
+      await Promise.all(this.jobs.values());
       await this.ed.calm();
-    } while (this.job);
+    } while (this.jobs.size);
   }
 
   changed(): void {
-    this.shown = '';
+    this.shown = ['', ''];
     this.ed.needsRender = true;
+    if (this.on && this.ed.edit.active) notice('The influence view shows the bound cage: bind the edited cage first (Tab).', 4000);
+    else if (this.on && this.ed.model) for (const m of this.methods()) this.compute(this.ed.model, m);
+  }
+
+  private methods(): Method[] {
     const ed = this.ed;
-    if (this.on && ed.edit.active) notice('The influence view shows the bound cage: bind the edited cage first (Tab).', 4000);
-    else if (this.on && ed.model && !(this.weights?.model === ed.model && this.weights.method === ed.method)) this.compute(ed.model, ed.method);
+    return ed.compare && ed.viewB ? [ed.method, ed.compare] : [ed.method];
   }
 
   private compute(model: Model, method: Method): void {
-    if (this.job) return;
+    if (this.jobs.has(method) || this.weights.get(method)?.model === model) return;
     const run = async (): Promise<void> => {
       notice(`Influence view: computing the ${METHOD_NAMES[method]} coordinates on the page…`, 3000);
       const points = model.mesh.positions;
@@ -91,83 +105,96 @@ export class Influence {
             data[p * V + v] = Math.sqrt(s);
           }
         }
-        if (this.ed.model === model) this.weights = { model, method, data, vertices: V };
+        if (this.ed.model === model) this.weights.set(method, { model, data, vertices: V });
       } finally {
         d.dispose();
       }
     };
-    this.job = run()
+    const job = run()
       .catch((e) => {
         if (!(e instanceof SomiglianaError && e.code === 'disposed')) showError(e);
       })
       .finally(() => {
-        this.job = null;
-        this.shown = '';
+        this.jobs.delete(method);
+        this.shown = ['', ''];
         this.ed.needsRender = true;
       });
+    this.jobs.set(method, job);
   }
 
-  /** Before each frame: paints (or unpaints) the mesh of view A when what it should show changed. */
+  /** Before each frame: paints (or unpaints) each view's mesh when what it should show changed; the colour bar. */
   beforeRender(): void {
     const ed = this.ed;
     const model = ed.model;
     const active = this.on && !!model && !ed.edit.active;
     const vertex = this.vertex();
-    const key = active ? `${model!.id}:${ed.method}:${vertex}:${this.weights?.data.length ?? 0}` : 'off';
-    if (key === this.shown) return;
-    const view = ed.viewA;
-    const mesh = view.mesh;
-    const target = view.target;
-    if (!mesh || !target) return;
-    const material = mesh.material as MeshStandardMaterial;
-    const w = this.weights;
-    const fresh = w && w.model === model && w.method === ed.method;
-    if (active && !fresh) this.compute(model!, ed.method);
-    const column = active && fresh ? this.column(vertex) : null;
-    if (!column) {
-      material.vertexColors = false;
-      material.color.setHex(material.userData.colour ?? material.color.getHex());
-      material.needsUpdate = true;
-      this.bar.hidden = true;
-      this.shown = active && fresh ? key : active ? '' : 'off';
-      if (active && fresh && vertex < 0) this.showBar(null, 0);
-      return;
+    const views: [View | null, Method | null][] = [
+      [ed.viewA, ed.method],
+      [ed.viewB, ed.compare],
+    ];
+    const ranges: string[] = [];
+    views.forEach(([view, method], slot) => {
+      const painting = active && !!view && !!method && (slot === 0 || !!ed.compare);
+      const column = painting ? this.column(vertex, method!) : null;
+      if (painting && !column) this.compute(model!, method!);
+      let max = 0;
+      for (const x of column ?? []) max = Math.max(max, x);
+      if (column) ranges.push(`${METHOD_NAMES[method!]} 0 … ${max.toPrecision(3)}`);
+      const key = column ? `${model!.id}:${method}:${vertex}` : 'off';
+      if (key === this.shown[slot] || !view) return;
+      if (paint(view, column, max)) this.shown[slot] = key;
+    });
+    if (!active) this.bar.hidden = true;
+    else this.showBar(vertex, ranges);
+  }
+
+  private showBar(vertex: number, ranges: string[]): void {
+    const text = vertex < 0 ? 'Influence view: select a cage vertex to paint its weight on the mesh.' : ranges.length ? `weight of cage vertex ${vertex + 1} (|coordinate|)` : 'Influence view: computing…';
+    const key = `${text}|${ranges.join('|')}`;
+    this.bar.hidden = false;
+    if (this.bar.dataset.key === key) return;
+    this.bar.dataset.key = key;
+    this.bar.replaceChildren();
+    const title = document.createElement('div');
+    title.textContent = text;
+    this.bar.append(title);
+    if (vertex < 0) return;
+    const gradient = STOPS.map((s, i) => `#${s.getHexString()} ${(100 * i) / (STOPS.length - 1)}%`).join(', ');
+    for (const range of ranges) {
+      const [name, span] = range.split(/ (?=0 …)/);
+      const row = document.createElement('div');
+      row.className = 'bar-row';
+      const label = document.createElement('span');
+      label.textContent = name;
+      const lo = document.createElement('span');
+      lo.textContent = '0';
+      const strip = document.createElement('span');
+      strip.className = 'strip';
+      strip.style.background = `linear-gradient(to right, ${gradient})`;
+      const hi = document.createElement('span');
+      hi.className = 'max';
+      hi.textContent = span.replace('0 … ', '');
+      row.append(label, lo, strip, hi);
+      this.bar.append(row);
     }
-    let max = 0;
-    for (const x of column) max = Math.max(max, x);
+  }
+}
+
+/** Paints a view's mesh with `column / max` (null: its own colour again); false while the view has no mesh. */
+function paint(view: View, column: Float32Array | null, max: number): boolean {
+  const mesh = view.mesh;
+  const target = view.target;
+  if (!mesh || !target) return false;
+  const material = mesh.material as MeshStandardMaterial;
+  if (material.userData.colour === undefined) material.userData.colour = material.color.getHex();
+  if (column) {
     const colours = new Float32Array(3 * column.length);
     const c = new Color();
     for (let p = 0; p < column.length; p++) rampColour(max > 0 ? column[p] / max : 0, c).toArray(colours, 3 * p);
     target.geometry.setAttribute('color', new Float32BufferAttribute(colours, 3));
-    if (material.userData.colour === undefined) material.userData.colour = material.color.getHex();
-    material.color.setHex(0xffffff);
-    material.vertexColors = true;
-    material.needsUpdate = true;
-    this.showBar(vertex, max);
-    this.shown = key;
   }
-
-  private showBar(vertex: number | null, max: number): void {
-    this.bar.hidden = false;
-    if (vertex === null) {
-      this.bar.textContent = 'Influence view: select a cage vertex to paint its weight on the mesh.';
-      return;
-    }
-    const gradient = STOPS.map((s, i) => `#${s.getHexString()} ${(100 * i) / (STOPS.length - 1)}%`).join(', ');
-    this.bar.innerHTML = '';
-    const title = document.createElement('div');
-    title.textContent = `weight of cage vertex ${vertex + 1} (|coordinate|, ${METHOD_NAMES[this.ed.method]})`;
-    const row = document.createElement('div');
-    row.className = 'bar-row';
-    const lo = document.createElement('span');
-    lo.textContent = '0';
-    const strip = document.createElement('span');
-    strip.className = 'strip';
-    strip.style.background = `linear-gradient(to right, ${gradient})`;
-    const hi = document.createElement('span');
-    hi.className = 'max';
-    hi.textContent = max.toPrecision(3);
-    row.append(lo, strip, hi);
-    this.bar.append(title, row);
-  }
+  material.color.setHex(column ? 0xffffff : material.userData.colour);
+  material.vertexColors = !!column;
+  material.needsUpdate = true;
+  return true;
 }

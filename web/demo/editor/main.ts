@@ -50,7 +50,7 @@ interface EditorHooks {
   /** Whether the pointer is over one of the gizmo's handles (it would take a press there, but for a cage handle's). */
   readonly gizmoHovered: boolean;
   /** The influence view's painted vertex and its weight per mesh point (null: not computed), once on screen. */
-  influence(): Promise<{ vertex: number; weights: number[] } | null>;
+  influence(method?: Method): Promise<{ vertex: number; weights: number[] } | null>;
 }
 
 declare global {
@@ -116,10 +116,10 @@ function hooks(editor: Editor): EditorHooks {
     get gizmoHovered() {
       return editor.gizmo.hovered;
     },
-    influence: async () => {
+    influence: async (method) => {
       const inf = editor.tools.influence;
       await inf.ready();
-      const w = inf.column(inf.vertex());
+      const w = inf.column(inf.vertex(), method);
       return w ? { vertex: inf.vertex(), weights: Array.from(w) } : null;
     },
   };
