@@ -61,9 +61,10 @@ export async function importModel(ed: Editor, c: ImportChoice): Promise<void> {
   const model = await makeModel(c, said);
   if (!model) return notice('Automatic cage cancelled; the model is unchanged.', 4000);
   if (model.cage.reoriented) said.push(`${model.origin.name}: ${model.cage.warnings.join('; ')}.`);
-  await ed.setModel(model);
-  // Said once the model shows (a long precompute would outlast the notices).
-  for (const text of said) notice(text, 8000);
+  // Said once the model shows (setModel puts it on screen before its precompute), not while the cage is made.
+  const shown = ed.setModel(model);
+  for (const text of said) notice(text, 10_000);
+  await shown;
   ed.persist(model);
 }
 
