@@ -401,8 +401,11 @@ test('ux: soft selection moves the vertices within the radius by the falloff of 
   await page.locator('#view').focus();
   await page.keyboard.press('Shift+ArrowRight');
   await settle();
+  // The handles show their weight: blended from white toward the selection's orange.
+  const colours = await hook(() => window.__editor.handleColours());
   const c1 = await cage();
   const d = [0, 1, 2].map((c) => c1[3 * k + c] - c0[3 * k + c]);
+  const blueOf = (j) => colours[3 * j + 2];
   let softly = 0;
   let still = 0;
   for (let j = 0; j < rest.length / 3; j++) {
@@ -413,12 +416,17 @@ test('ux: soft selection moves the vertices within the radius by the falloff of 
     for (let c = 0; c < 3; c++) assert(Math.abs(c1[3 * j + c] - c0[3 * j + c] - w * d[c]) < 1e-9, `vertex ${j} at ${r.toFixed(3)} radii moved ${c1[3 * j + c] - c0[3 * j + c]}, expected ${w * d[c]}`);
     if (w > 0) softly++;
     else still++;
+    const wNow = ((t) => t * t * (3 - 2 * t))(Math.max(0, 1 - dist(vertexOf(c1, j), vertexOf(c1, k)) / (0.5 * diag)));
+    assert(Math.abs(blueOf(j) - (1 - wNow * (1 - 0x1e / 255))) < 1e-3, `handle ${j} (weight ${wNow.toFixed(3)}) has blue ${blueOf(j)}`);
   }
   assert(softly > 0 && still > 0, `${softly} vertices moved softly, ${still} stayed: the radius does not separate them`);
   await page.keyboard.press('Control+z');
   await settle();
   assert(JSON.stringify(await cage()) === JSON.stringify(c0), 'undo did not put the soft move back');
   await setNumber('soft selection radius', 0);
+  await settle();
+  const plain = await hook(() => window.__editor.handleColours());
+  assert(plain.every((x, i) => Math.floor(i / 3) === k || x === 1), 'the handles stay tinted with the soft selection off');
 });
 
 test('ux: X-mirror moves the mirror vertex mirrored', async () => {

@@ -45,6 +45,8 @@ interface EditorHooks {
   /** World points (flat xyz) in CSS pixels of view A, with the camera as drawn. */
   project(points: number[]): { x: number; y: number }[];
   camera(): { position: number[]; target: number[] };
+  /** The colours of view A's handles (flat rgb, 0…1). */
+  handleColours(): number[];
   /** The 3D cursor (the pivot of 'cursor' transforms), world xyz. */
   cursor(): number[];
   /** Whether the pointer is over one of the gizmo's handles (it would take a press there, but for a cage handle's). */
@@ -113,6 +115,7 @@ function hooks(editor: Editor): EditorHooks {
     },
     camera: () => ({ position: editor.camera.position.toArray(), target: editor.viewA.controls.target.toArray() }),
     cursor: () => editor.tools.cursor.toArray(),
+    handleColours: () => Array.from(editor.viewA.cage?.handles.geometry.getAttribute('color').array ?? []),
     get gizmoHovered() {
       return editor.gizmo.hovered;
     },

@@ -32,6 +32,8 @@ export class Tools {
   private weights: { before: Float64Array; key: string; list: { k: number; from: number; w: number }[] } | null = null;
   private partners: Int32Array | null = null;
   private partnersOf: Float64Array | null = null;
+  /** The handles show soft weights (cleared when the radius or the selection goes). */
+  private tinted = false;
 
   constructor(private readonly ed: Editor) {
     this.influence = new Influence(ed);
@@ -282,7 +284,37 @@ export class Tools {
       }
     }
     if (this.cursorMark) this.cursorMark.visible = s.pivot === 'cursor';
+    this.tintSoft();
     this.influence.beforeRender();
+  }
+
+  /** Blends the handles within the soft radius toward the selection's colour by their weight (as Maya shows it). */
+  private tintSoft(): void {
+    const ed = this.ed;
+    const radius = this.settings.soft * this.size();
+    const on = radius > 0 && ed.selection.size > 0;
+    if (!on && !this.tinted) return;
+    this.tinted = on;
+    for (const v of [ed.viewA, ed.viewB]) {
+      const helper = v?.cage;
+      if (!helper) continue;
+      helper.setSelected(ed.selection);
+      if (!on) continue;
+      const attr = helper.handles.geometry.getAttribute('color');
+      // As the helper writes its colours: the hex bytes over 255.
+      const rgb = (hex: number): number[] => [((hex >> 16) & 255) / 255, ((hex >> 8) & 255) / 255, (hex & 255) / 255];
+      const base = rgb(helper.colours.handle);
+      const sel = rgb(helper.colours.selected);
+      const p = ed.cagePos;
+      for (let k = 0; k < p.length / 3; k++) {
+        if (ed.selection.has(k)) continue;
+        let d = Infinity;
+        for (const i of ed.selection) d = Math.min(d, Math.hypot(p[3 * k] - p[3 * i], p[3 * k + 1] - p[3 * i + 1], p[3 * k + 2] - p[3 * i + 2]));
+        const w = falloff(d, radius);
+        if (w > 0) attr.setXYZ(k, base[0] + w * (sel[0] - base[0]), base[1] + w * (sel[1] - base[1]), base[2] + w * (sel[2] - base[2]));
+      }
+      attr.needsUpdate = true;
+    }
   }
 
   /** The Tools folder of the panel. */
