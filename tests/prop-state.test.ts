@@ -35,9 +35,11 @@ const validState: fc.Arbitrary<EditorState> = fc.record({
   model: fc.oneof(fc.constantFrom('horse', 'bar', 'armadillo'), fc.string(), fc.string({ unit: 'grapheme' }).map((s) => `custom:${s}`)),
   method: fc.constantFrom(...METHODS),
   compare: fc.option(fc.constantFrom(...METHODS), { nil: null }),
-  params: fc.record({ nu: finite(0, 0.49), blend: finite(0, 1), bulging: fc.constantFrom(...BULGING), sigma: finite(0, 1e6) }),
+  params: fc.record({ nu: finite(0, 0.49), blend: finite(0, 1), bulging: fc.constantFrom(...BULGING), sigma: finite(0, 1e6), rotations: fc.constantFrom('vertex' as const, 'point' as const) }),
   cage: fc.array(fc.tuple(fc.nat(100_000), finite(), finite(), finite()), { maxLength: 20 }),
   camera: fc.option(fc.tuple(finite(), finite(), finite(), finite(), finite(), finite()), { nil: null }),
+  // The animation (pose library and keys) has its own round-trip test (tests/poselib.test.ts).
+  anim: fc.constant(null),
 });
 
 function link(value: unknown): string {
