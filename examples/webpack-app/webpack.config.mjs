@@ -11,7 +11,8 @@ export default {
   context: here,
   entry: { main: './src/main.js', inline: './src/inline.js' },
   output: { path: join(here, 'dist'), filename: '[name].js', clean: true },
-  // The inlined entry carries the wasm as base64 (about 300 KB): above webpack's default
-  // 244 KiB size hint, by design.
-  performance: { maxAssetSize: 512 * 1024, maxEntrypointSize: 512 * 1024 },
+  // The inlined entry carries the wasm as base64 (about 4/3 of the .wasm, which now includes the
+  // cage generator, serialization and the GPU coefficients): above webpack's default 244 KiB
+  // size hint, by design.
+  performance: { maxAssetSize: 1024 * 1024, maxEntrypointSize: 1024 * 1024 },
 };
