@@ -304,6 +304,15 @@ test('ux: undo covers ν and the deformer, and the history survives a reload', a
   await page.keyboard.press('Control+z');
   await settle();
   assert((await hook(() => window.__editor.method)) === 'somigliana', 'after the reload, undo did not reach the first deformer');
+  // The rotations menu is a setting too: one step there and back.
+  const rotations = control('rotations').locator('select');
+  const was = await rotations.inputValue();
+  await rotations.selectOption({ label: 'per point' });
+  await settle();
+  await page.locator('#view').focus();
+  await page.keyboard.press('Control+z');
+  await settle();
+  assert((await rotations.inputValue()) === was, `undo left the rotations menu at ${await rotations.inputValue()}`);
 });
 
 const restDiag = async () => {
