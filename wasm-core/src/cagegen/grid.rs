@@ -12,7 +12,7 @@
 //!    the dilated core and whatever it encloses. Holes in the mesh narrower than the dilation
 //!    are closed this way, and triangle soups or self-intersecting parts need no orientation
 //!    (the occupancy route of Xian, Lin and Gao, *Automatic generation of coarse bounding
-//!    cages from dense meshes*, SMI 2012, and of Sacht et al., *Nested Cages*, 2015).
+//!    cages from dense meshes*, 2012, and of Sacht et al., *Nested Cages*, 2015).
 
 use glam::DVec3;
 

@@ -5,7 +5,7 @@
 //! plane quadrics summed at the vertices; the new vertex at the quadric's minimum, slightly
 //! regularized towards the edge midpoint, else the midpoint or an end point). A collapse is
 //! made only if the surface stays a cage around the mesh, as in the constrained decimation
-//! of Sacht et al., *Nested Cages*, SIGGRAPH Asia 2015, and Xian et al., SMI 2012:
+//! of Sacht et al., *Nested Cages*, SIGGRAPH Asia 2015, and Xian et al., 2012:
 //! - the *link condition* (the two end points share exactly the two opposite vertices of
 //!   the edge, and the result keeps at least four vertices around), so the surface stays
 //!   an edge-manifold of the same topology (T. K. Dey, H. Edelsbrunner, S. Guha,
