@@ -28,6 +28,25 @@ export default defineConfig({
     fs: { allow: [repo] },
   },
   preview: { port: 4173, strictPort: false },
+  // Pre-bundle every dependency the pages and the page tests (tests/browser/*.page.mjs, loaded
+  // by dynamic import) use. Otherwise the first run on a fresh clone discovers some of them
+  // while a page is open, re-optimizes, and the modules that page already imported fail to
+  // load ("Failed to fetch dynamically imported module").
+  optimizeDeps: {
+    include: [
+      'three',
+      'three/webgpu',
+      'three/examples/jsm/controls/OrbitControls.js',
+      'three/examples/jsm/controls/TransformControls.js',
+      'three/examples/jsm/exporters/GLTFExporter.js',
+      'three/examples/jsm/loaders/GLTFLoader.js',
+      'three/examples/jsm/loaders/PLYLoader.js',
+      'three/examples/jsm/loaders/STLLoader.js',
+      'three/examples/jsm/utils/BufferGeometryUtils.js',
+      'lil-gui',
+      'katex',
+    ],
+  },
   build: {
     outDir: resolve(repo, 'dist-demo'),
     emptyOutDir: true,
