@@ -5,57 +5,21 @@
 // export (GLB, or an OBJ per frame in a tar file) with progress and cancel. The data and its
 // file format are poselib.ts; the cage at a time is the library's CageAnimation; the meshes are
 // deformed by the editor's worker pool (off the main thread).
-import { Box3, BufferGeometry, Float32BufferAttribute, Mesh, MeshStandardMaterial, Vector3 } from 'three';
 import type { Controller, GUI } from 'lil-gui';
 import { frameTimes, INTERPOLATIONS, objPositions, parseObj, writeGlb, writeObj } from '../../src/index.ts';
 import type { CageAnimation, Interpolation } from '../../src/index.ts';
-import { createCageHelper } from '../../src/three.ts';
-import type { CageHelper } from '../../src/three.ts';
 import { download } from '../common/page.ts';
-import { frameBox } from './display.ts';
 import type { Editor } from './editor.ts';
 import { writeMeshObj } from './io.ts';
 import { fromUp, toUp } from './models.ts';
 import type { Model } from './models.ts';
 import { notice, showError, ui } from './page.ts';
 import { decodeAnim, PoseLibrary, PoseLibraryError } from './poselib.ts';
+import { SideBySide } from './sides.ts';
+import { tar } from './tarfile.ts';
 import type { AnimState } from './poselib.ts';
 
 const STORE = 'somigliana.editor.poses.';
-const MODE_NAMES: Record<Interpolation, string> = { linear: 'linear', smooth: 'smooth', similarity: 'similarity' };
-const SIDE_COLOURS: Record<Interpolation, number> = { linear: 0x6b8fd6, smooth: 0xb07cc6, similarity: 0xe9804b };
-
-/** A tar archive (POSIX ustar) of text files: what the OBJ sequence export downloads. */
-export function tar(files: { name: string; text: string }[]): Uint8Array {
-  const enc = new TextEncoder();
-  const parts: Uint8Array[] = [];
-  for (const f of files) {
-    const data = enc.encode(f.text);
-    const h = new Uint8Array(512);
-    const put = (s: string, at: number): void => h.set(enc.encode(s), at);
-    put(f.name, 0);
-    put('0000644\0', 100);
-    put('0000000\0', 108);
-    put('0000000\0', 116);
-    put(`${data.length.toString(8).padStart(11, '0')}\0`, 124);
-    put(`${Math.floor(Date.now() / 1000).toString(8).padStart(11, '0')}\0`, 136);
-    put('        ', 148);
-    put('0', 156);
-    put('ustar\0' + '00', 257);
-    let sum = 0;
-    for (const b of h) sum += b;
-    put(`${sum.toString(8).padStart(6, '0')}\0 `, 148);
-    parts.push(h, data, new Uint8Array((512 - (data.length % 512)) % 512));
-  }
-  parts.push(new Uint8Array(1024));
-  const out = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
-  let at = 0;
-  for (const p of parts) {
-    out.set(p, at);
-    at += p.length;
-  }
-  return out;
-}
 
 /** What the browser tests (tests/browser/editor-anim.spec.mjs) read and drive. */
 export interface AnimationHooks {
@@ -77,14 +41,6 @@ declare global {
   }
 }
 
-/** The other interpolations drawn beside the main view's mesh: a mesh and a cage each. */
-interface Side {
-  mode: Interpolation;
-  offset: number;
-  mesh: Mesh;
-  cage: CageHelper;
-}
-
 export class Animation {
   library: PoseLibrary | null = null;
   /** The playhead (seconds). */
@@ -96,9 +52,7 @@ export class Animation {
   private anim: CageAnimation | null = null;
   private last = 0;
   private exporting: AbortController | null = null;
-  private sides: Side[] = [];
-  private sideJob = 0;
-  private sidesPending: Promise<void> = Promise.resolve();
+  private readonly sideBySide: SideBySide;
   private readonly choice = { name: 'pose', pose: '', keyTime: 0, interpolation: 'similarity' as Interpolation, fps: 30, loop: true, compare: false };
   private readonly controllers: Record<string, Controller> = {};
   private readonly dock: HTMLDivElement;
@@ -111,6 +65,7 @@ export class Animation {
   private readonly libraryInput: HTMLInputElement;
 
   constructor(private readonly ed: Editor, gui: GUI) {
+    this.sideBySide = new SideBySide(ed);
     this.dock = document.createElement('div');
     this.dock.id = 'timeline';
     this.dock.className = 'panel';
@@ -148,18 +103,14 @@ export class Animation {
       },
       poses: () => self.library?.poses.map((p) => p.name) ?? [],
       keys: () => self.library?.keys.map((k) => ({ time: k.time, pose: k.pose, cage: Array.from(self.library!.get(k.pose)!.cage) })) ?? [],
-      sides: () =>
-        self.sides.map((s) => ({
-          mode: s.mode,
-          positions: Array.from(s.mesh.geometry.getAttribute('position').array as Float32Array, (x, i) => (i % 3 === 0 ? x - s.offset : x)),
-        })),
+      sides: () => self.sideBySide.snapshot(),
       libraryJson: () => self.libraryJson(),
     };
   }
 
   /** Resolves when the side meshes show the current time. */
   sidesDone(): Promise<void> {
-    return this.sidesPending;
+    return this.sideBySide.pending;
   }
 
   private fileInput(id: string, accept: string, then: (f: File) => Promise<void>): HTMLInputElement {
@@ -543,68 +494,19 @@ export class Animation {
    * mesh and cage, deformed by the same deformer), the camera frames the three.
    */
   setCompare(on: boolean): void {
-    for (const s of this.sides) {
-      this.ed.viewA.scene.remove(s.mesh, s.cage);
-      s.mesh.geometry.dispose();
-      (s.mesh.material as MeshStandardMaterial).dispose();
-      s.cage.dispose();
-    }
-    this.sides = [];
+    this.sideBySide.clear();
     this.compare = on && !!this.model && !!this.ed.viewA.mesh;
     this.choice.compare = this.compare;
     this.controllers.compare?.updateDisplay();
     this.legend.textContent = '';
     if (!this.compare || !this.library) return this.ed.requestDeform();
-    const m = this.model!;
-    const box = new Box3().setFromArray(Array.from(m.rest));
-    const width = 1.3 * (box.max.x - box.min.x);
-    const others = INTERPOLATIONS.filter((x) => x !== this.library!.interpolation);
-    const main = this.ed.viewA.mesh!;
-    others.forEach((mode, j) => {
-      const g = new BufferGeometry();
-      g.setAttribute('position', new Float32BufferAttribute(new Float32Array(m.mesh.positions.length), 3));
-      g.setIndex(main.geometry.getIndex());
-      const mesh = new Mesh(g, new MeshStandardMaterial({ color: SIDE_COLOURS[mode], roughness: 0.55, metalness: 0.05 }));
-      const cage = createCageHelper({ positions: m.rest, faces: m.cage.faces }, { line: SIDE_COLOURS[mode] });
-      cage.handles.visible = false;
-      this.ed.viewA.scene.add(mesh, cage);
-      this.sides.push({ mode, offset: j === 0 ? -width : width, mesh, cage });
-    });
-    this.legend.textContent = `left: ${MODE_NAMES[others[0]]} · centre: ${MODE_NAMES[this.library.interpolation]} (edited) · right: ${MODE_NAMES[others[1]]}`;
+    this.legend.textContent = this.sideBySide.show(this.model!, this.library.interpolation);
     this.updateSides();
-    const all = box.clone();
-    all.min.x -= width;
-    all.max.x += width;
-    frameBox(this.ed, all, new Vector3(0, 0.25, 1));
   }
 
   /** Deforms the side meshes for the current time (the latest request wins). */
   private updateSides(): void {
-    if (!this.sides.length || !this.library) return;
-    const pool = this.ed.precompute.get(this.ed.method);
-    if (!pool) return;
-    const job = ++this.sideJob;
-    const t = this.snap(this.time);
-    const jobs: Promise<void>[] = [];
-    for (const s of this.sides) {
-      const anim = this.library.animation(s.mode);
-      if (!anim) continue;
-      const cage = anim.at(t);
-      const shifted = cage.map((x, i) => (i % 3 === 0 ? x + s.offset : x));
-      s.cage.setPositions(shifted);
-      const p = pool.deform(cage, this.ed.params).then((pos) => {
-        if (job !== this.sideJob || !this.sides.includes(s)) return;
-        const a = s.mesh.geometry.getAttribute('position') as Float32BufferAttribute;
-        const arr = a.array as Float32Array;
-        for (let i = 0; i < pos.length; i++) arr[i] = i % 3 === 0 ? pos[i] + s.offset : pos[i];
-        a.needsUpdate = true;
-        s.mesh.geometry.computeVertexNormals();
-        s.mesh.geometry.computeBoundingSphere();
-        this.ed.needsRender = true;
-      }, showError);
-      jobs.push(p);
-    }
-    this.sidesPending = Promise.all(jobs).then(() => undefined);
+    if (this.library) this.sideBySide.update(this.library, this.snap(this.time));
   }
 
   /** A built-in demonstration: the rest pose and the rest cage turned 120° about the vertical axis, 2 s apart, side by side. */
