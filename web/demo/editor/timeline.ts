@@ -4,19 +4,19 @@
 // frame rate, the interpolation), the three interpolations side by side, and the animation's
 // export (GLB, or an OBJ per frame in a tar file) with progress and cancel. The data and its
 // file format are poselib.ts; the cage at a time is the library's CageAnimation; the meshes are
-// deformed by the editor's worker pool (off the main thread).
+// deformed by the editor's worker pool (off the main thread). Around this file: its panel folder
+// (timelinepanel.ts), the pose files (posefiles.ts), the side-by-side comparison (sides.ts) and
+// the exports and the 120° demo (animexport.ts, tarfile.ts).
 import type { Controller, GUI } from 'lil-gui';
-import { frameTimes, INTERPOLATIONS, objPositions, parseObj, writeGlb, writeObj } from '../../src/index.ts';
 import type { CageAnimation, Interpolation } from '../../src/index.ts';
-import { download } from '../common/page.ts';
 import type { Editor } from './editor.ts';
-import { writeMeshObj } from './io.ts';
-import { fromUp, toUp } from './models.ts';
 import type { Model } from './models.ts';
 import { notice, showError, ui } from './page.ts';
 import { decodeAnim, PoseLibrary, PoseLibraryError } from './poselib.ts';
 import { SideBySide } from './sides.ts';
-import { tar } from './tarfile.ts';
+import { buildTimelinePanel } from './timelinepanel.ts';
+import { bakeAnimation, turnDemo } from './animexport.ts';
+import { importLibrary, importPose, libraryJson } from './posefiles.ts';
 import type { AnimState } from './poselib.ts';
 
 const STORE = 'somigliana.editor.poses.';
@@ -48,23 +48,23 @@ export class Animation {
   playing = false;
   /** The three interpolations side by side in view A. */
   compare = false;
-  private model: Model | null = null;
-  private anim: CageAnimation | null = null;
+  model: Model | null = null;
+  anim: CageAnimation | null = null;
   private last = 0;
-  private exporting: AbortController | null = null;
+  exporting: AbortController | null = null;
   private readonly sideBySide: SideBySide;
-  private readonly choice = { name: 'pose', pose: '', keyTime: 0, interpolation: 'similarity' as Interpolation, fps: 30, loop: true, compare: false };
-  private readonly controllers: Record<string, Controller> = {};
+  readonly choice = { name: 'pose', pose: '', keyTime: 0, interpolation: 'similarity' as Interpolation, fps: 30, loop: true, compare: false };
+  readonly controllers: Record<string, Controller> = {};
   private readonly dock: HTMLDivElement;
   private readonly track: HTMLDivElement;
   private readonly scrub: HTMLInputElement;
   private readonly playButton: HTMLButtonElement;
   private readonly clock: HTMLSpanElement;
   private readonly legend: HTMLSpanElement;
-  private readonly poseInput: HTMLInputElement;
-  private readonly libraryInput: HTMLInputElement;
+  readonly poseInput: HTMLInputElement;
+  readonly libraryInput: HTMLInputElement;
 
-  constructor(private readonly ed: Editor, gui: GUI) {
+  constructor(readonly ed: Editor, gui: GUI) {
     this.sideBySide = new SideBySide(ed);
     this.dock = document.createElement('div');
     this.dock.id = 'timeline';
@@ -82,10 +82,10 @@ export class Animation {
     this.legend = q('timeline-legend');
     this.playButton.addEventListener('click', () => (this.playing ? this.pause() : this.play()));
     this.scrub.addEventListener('input', () => this.seek(Number(this.scrub.value)));
-    this.poseInput = this.fileInput('poselib-pose-file', '.obj', (f) => this.importPose(f));
-    this.libraryInput = this.fileInput('poselib-library-file', '.json', (f) => this.importLibrary(f));
+    this.poseInput = this.fileInput('poselib-pose-file', '.obj', (f) => importPose(this, f));
+    this.libraryInput = this.fileInput('poselib-library-file', '.json', (f) => importLibrary(this, f));
     ui.progressCancel.addEventListener('click', () => this.exporting?.abort());
-    this.buildPanel(gui);
+    buildTimelinePanel(this, gui);
     this.dock.hidden = true;
     const self = this;
     window.__anim = {
@@ -104,7 +104,7 @@ export class Animation {
       poses: () => self.library?.poses.map((p) => p.name) ?? [],
       keys: () => self.library?.keys.map((k) => ({ time: k.time, pose: k.pose, cage: Array.from(self.library!.get(k.pose)!.cage) })) ?? [],
       sides: () => self.sideBySide.snapshot(),
-      libraryJson: () => self.libraryJson(),
+      libraryJson: () => libraryJson(self),
     };
   }
 
@@ -126,71 +126,6 @@ export class Animation {
     });
     document.body.append(input);
     return input;
-  }
-
-  private buildPanel(gui: GUI): void {
-    const f = gui.addFolder('Poses & animation');
-    const c = this.choice;
-    const run = (fn: () => void): (() => void) => () => {
-      try {
-        fn();
-      } catch (e) {
-        showError(e);
-      }
-    };
-    const actions = {
-      save: run(() => this.savePose(c.name)),
-      apply: run(() => this.applyPose(c.pose)),
-      rename: run(() => this.renamePose(c.pose, c.name)),
-      overwrite: run(() => this.overwritePose(c.pose)),
-      remove: run(() => this.removePose(c.pose)),
-      exportPose: run(() => this.exportPose(c.pose)),
-      importPose: () => this.poseInput.click(),
-      exportLibrary: run(() => this.exportLibrary()),
-      importLibrary: () => this.libraryInput.click(),
-      key: run(() => this.keyPose(c.pose, c.keyTime)),
-      unkey: run(() => this.removeKeyAt(this.time)),
-      demo: run(() => this.turnDemo()),
-      glb: () => this.ed.track(this.exportAnimation('glb')),
-      objs: () => this.ed.track(this.exportAnimation('obj')),
-    };
-    this.controllers.name = f.add(c, 'name').name('name');
-    f.add(actions, 'save').name('save current pose as name');
-    this.controllers.pose = f.add(c, 'pose', ['']).name('pose');
-    f.add(actions, 'apply').name('apply pose');
-    f.add(actions, 'rename').name('rename pose to name');
-    f.add(actions, 'overwrite').name('overwrite pose with current');
-    f.add(actions, 'remove').name('delete pose');
-    f.add(actions, 'exportPose').name('export pose (OBJ)');
-    f.add(actions, 'importPose').name('import pose (OBJ)…');
-    f.add(actions, 'exportLibrary').name('export library (JSON)');
-    f.add(actions, 'importLibrary').name('import library (JSON)…');
-    const t = f.addFolder('Timeline');
-    t.add(c, 'keyTime', 0, 60, 0.01).name('key time (s)');
-    t.add(actions, 'key').name('key pose at key time');
-    t.add(actions, 'unkey').name('remove key at playhead');
-    this.controllers.interpolation = t
-      .add(c, 'interpolation', INTERPOLATIONS)
-      .name('interpolation')
-      .onChange((m: Interpolation) => this.setInterpolation(m));
-    this.controllers.fps = t
-      .add(c, 'fps', 1, 120, 1)
-      .name('frames a second')
-      .onFinishChange((v: number) => this.setFps(v));
-    this.controllers.loop = t
-      .add(c, 'loop')
-      .name('loop')
-      .onChange((v: boolean) => {
-        if (this.library) this.library.loop = v;
-        this.save();
-      });
-    this.controllers.compare = t
-      .add(c, 'compare')
-      .name('three interpolations side by side')
-      .onChange((v: boolean) => this.setCompare(v));
-    t.add(actions, 'demo').name('demo: a 120° turn');
-    t.add(actions, 'glb').name('export animation (GLB)');
-    t.add(actions, 'objs').name('export frames (OBJ sequence, tar)');
   }
 
   // --- model, state and persistence -----------------------------------------------------------
@@ -223,7 +158,7 @@ export class Animation {
   }
 
   /** Keeps the library for this model (localStorage) and saves the state (link, autosave). */
-  private save(): void {
+  save(): void {
     const m = this.model;
     if (!m || !this.library) return;
     try {
@@ -235,7 +170,7 @@ export class Animation {
   }
 
   /** The library changed: the animation, the panel's list, the dock; saved unless `persist` is false. */
-  private changed(persist = true): void {
+  changed(persist = true): void {
     const lib = this.library;
     if (!lib) return;
     try {
@@ -253,7 +188,7 @@ export class Animation {
     if (persist) this.save();
   }
 
-  private need(name: string): void {
+  need(name: string): void {
     if (!this.library) throw new PoseLibraryError('no-model', 'no model is open');
     if (!name || !this.library.get(name)) throw new PoseLibraryError('no-pose', name ? `no pose named '${name}'` : 'the library has no pose yet: save one first');
   }
@@ -296,51 +231,6 @@ export class Animation {
   }
 
   /** The pose as a deformed cage OBJ (the file's frame): loads as a pose here and as --deformed-cage in the CLI. */
-  poseObj(name: string): string {
-    this.need(name);
-    const m = this.model!;
-    const p = toUp(this.library!.get(name)!.cage, m.up);
-    const lines = [`# pose '${name}' of ${m.title}: a deformed cage written by the Somigliana editor`];
-    for (let i = 0; i < p.length; i += 3) lines.push(`v ${p[i]} ${p[i + 1]} ${p[i + 2]}`);
-    const f = m.cage.faces;
-    for (let i = 0; i < f.length; i += 3) lines.push(`f ${f[i] + 1} ${f[i + 1] + 1} ${f[i + 2] + 1}`);
-    return `${lines.join('\n')}\n`;
-  }
-
-  private exportPose(name: string): void {
-    download(`${name.replace(/[^\w.-]+/g, '_')}.obj`, this.poseObj(name), 'model/obj');
-  }
-
-  async importPose(file: File): Promise<void> {
-    const m = this.model;
-    if (!m || !this.library) return;
-    const p = objPositions(parseObj(await file.text(), file.name), 3);
-    if (p.length !== m.rest.length) {
-      throw new PoseLibraryError('vertex-count-mismatch', `${file.name}: the pose has ${p.length / 3} vertices, the rest cage (${m.origin.name}) has ${m.rest.length / 3}`);
-    }
-    this.savePose(file.name.replace(/\.obj$/i, ''), fromUp(p, m.up));
-  }
-
-  libraryJson(): string {
-    const m = this.model!;
-    return this.library!.toJson(m.id, (p) => toUp(p, m.up));
-  }
-
-  private exportLibrary(): void {
-    if (!this.model) return;
-    download(`${this.model.title.replace(/\.[a-z0-9]+$/i, '')}-poses.json`, this.libraryJson(), 'application/json');
-  }
-
-  async importLibrary(file: File): Promise<void> {
-    const m = this.model;
-    if (!m || !this.library) return;
-    this.pause();
-    this.library.fromJson(await file.text(), file.name, (p) => fromUp(p, m.up));
-    this.time = this.library.span[0];
-    this.changed();
-    notice(`${file.name}: ${this.library.poses.length} poses and ${this.library.keys.length} keys loaded.`, 3000);
-  }
-
   // --- the timeline ---------------------------------------------------------------------------
 
   keyPose(name: string, time: number): void {
@@ -349,7 +239,7 @@ export class Animation {
     this.changed();
   }
 
-  private removeKeyAt(time: number): void {
+  removeKeyAt(time: number): void {
     const lib = this.library;
     if (!lib) return;
     const i = lib.keys.findIndex((k) => Math.abs(k.time - time) < 0.5 / lib.fps);
@@ -509,89 +399,15 @@ export class Animation {
     if (this.library) this.sideBySide.update(this.library, this.snap(this.time));
   }
 
-  /** A built-in demonstration: the rest pose and the rest cage turned 120° about the vertical axis, 2 s apart, side by side. */
+  /** The built-in 120° turn demonstration (animexport.ts). */
   turnDemo(): void {
-    const m = this.model;
-    if (!m || !this.library) return;
-    const rest = m.rest;
-    const c = [0, 1, 2].map((k) => {
-      let s = 0;
-      for (let i = k; i < rest.length; i += 3) s += rest[i];
-      return s / (rest.length / 3);
-    });
-    const a = (2 * Math.PI) / 3;
-    const turned = Float64Array.from(rest);
-    for (let i = 0; i < rest.length; i += 3) {
-      const x = rest[i] - c[0];
-      const z = rest[i + 2] - c[2];
-      turned[i] = c[0] + Math.cos(a) * x + Math.sin(a) * z;
-      turned[i + 2] = c[2] - Math.sin(a) * x + Math.cos(a) * z;
-    }
-    const r = this.library.save('rest', rest);
-    const t = this.library.save('turn 120°', turned);
-    this.library.keys = [];
-    this.library.addKey(0, r);
-    this.library.addKey(2, t);
-    this.library.interpolation = 'similarity';
-    this.changed();
-    this.setCompare(true);
-    this.seek(1);
-    notice('At 1 s the cage is halfway through a 120° turn: linear interpolation shrinks it, similarity keeps its size.', 8000);
+    turnDemo(this);
   }
 
   // --- export ---------------------------------------------------------------------------------
 
-  /**
-   * Bakes every frame (k / fps over the keys' span) with the editor's deformer pool (its workers
-   * deform; the page only interpolates the cages and assembles the file), with progress and cancel.
-   */
-  async exportAnimation(kind: 'glb' | 'obj'): Promise<Uint8Array | null> {
-    const m = this.model;
-    const lib = this.library;
-    const anim = this.anim;
-    if (!m || !lib || !anim) return null;
-    if (lib.keys.length < 1) {
-      notice('Key a pose first (Poses & animation → Timeline).', 4000);
-      return null;
-    }
-    const pool = this.ed.precompute.get(this.ed.method);
-    if (!pool) {
-      notice('The deformer is still being computed; export when it is ready.', 4000);
-      return null;
-    }
-    this.pause();
-    const [a, b] = lib.span;
-    const times = frameTimes(a, b, lib.fps);
-    const abort = new AbortController();
-    this.exporting = abort;
-    const params = { ...this.ed.params };
-    ui.progress.hidden = false;
-    const frames: Float64Array[] = [];
-    try {
-      for (let k = 0; k < times.length; k++) {
-        if (abort.signal.aborted) {
-          notice('Export cancelled.', 3000);
-          return null;
-        }
-        ui.progressBar.value = k / times.length;
-        ui.progressText.textContent = `exporting the animation: frame ${k + 1} / ${times.length}`;
-        const pos = await pool.deform(anim.at(times[k]), params);
-        frames.push(toUp(pos, m.up));
-      }
-      if (abort.signal.aborted) return null;
-      const name = m.title.replace(/\.[a-z0-9]+$/i, '');
-      let file: Uint8Array;
-      if (kind === 'glb') {
-        file = writeGlb({ positions: toUp(m.mesh.positions, m.up), triangles: m.mesh.faces, frames, times, name });
-        download(`${name}-animation.glb`, new Blob([file as BlobPart], { type: 'model/gltf-binary' }));
-      } else {
-        file = tar(frames.map((p, k) => ({ name: `frame_${String(k).padStart(4, '0')}.obj`, text: writeMeshObj(m.mesh, p, (d, q) => writeObj(d, q), m.title) })));
-        download(`${name}-frames.tar`, new Blob([file as BlobPart], { type: 'application/x-tar' }));
-      }
-      return file;
-    } finally {
-      if (this.exporting === abort) this.exporting = null;
-      if (!this.ed.precompute.busy) ui.progress.hidden = true;
-    }
+  /** Bakes and downloads the animation (animexport.ts). */
+  exportAnimation(kind: 'glb' | 'obj'): Promise<Uint8Array | null> {
+    return bakeAnimation(this, kind);
   }
 }
