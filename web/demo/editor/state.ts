@@ -5,6 +5,7 @@ import type { Bulging, Method, Rotations } from '../../src/index.ts';
 import type { CageSource, UpAxis } from './models.ts';
 import { decodeAnim } from './poselib.ts';
 import type { AnimState } from './poselib.ts';
+import { base64url, loadText, saveText, stateFromUrl, unbase64url, urlWithState } from '../common/urlstate.ts';
 
 export interface EditorParams {
   nu: number;
@@ -54,18 +55,6 @@ export function applyDelta(rest: Float64Array, delta: EditorState['cage']): Floa
   return out;
 }
 
-function base64url(text: string): string {
-  const bytes = new TextEncoder().encode(text);
-  let bin = '';
-  for (const b of bytes) bin += String.fromCharCode(b);
-  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
-}
-
-function unbase64url(s: string): string {
-  const bin = atob(s.replace(/-/g, '+').replace(/_/g, '/'));
-  return new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
-}
-
 export function encodeState(s: EditorState): string {
   return base64url(JSON.stringify({ v: VERSION, ...s }));
 }
@@ -99,30 +88,18 @@ export function decodeState(text: string, fallback: EditorState): EditorState {
   };
 }
 
-/** The state carried by the page's URL (`#state=…`), or null. */
-export function stateFromUrl(): string | null {
-  const m = /(?:^#|&)state=([A-Za-z0-9_-]+)/.exec(location.hash);
-  return m ? m[1] : null;
-}
+export { stateFromUrl };
 
 export function urlFor(s: EditorState): string {
-  return `${location.origin}${location.pathname}#state=${encodeState(s)}`;
+  return urlWithState(encodeState(s));
 }
 
 export function saveLocal(s: EditorState): void {
-  try {
-    localStorage.setItem(STORAGE_KEY, encodeState(s));
-  } catch {
-    // storage full or disabled: the URL still carries the state
-  }
+  saveText(STORAGE_KEY, encodeState(s));
 }
 
 export function loadLocal(): string | null {
-  try {
-    return localStorage.getItem(STORAGE_KEY);
-  } catch {
-    return null;
-  }
+  return loadText(STORAGE_KEY);
 }
 
 /** An imported model as stored for the next visit (IndexedDB: it may be megabytes). */

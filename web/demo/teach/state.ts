@@ -4,6 +4,7 @@
 
 import type { Bulging, DeformParams } from '../../src/index.ts';
 import type { Content } from './scene.ts';
+import { base64url, loadText, saveText, stateFromUrl, unbase64url, urlWithState } from '../common/urlstate.ts';
 
 export interface TeachState {
   rest: number[];
@@ -27,18 +28,6 @@ export class TeachError extends Error {
     this.name = 'TeachError';
     this.code = code;
   }
-}
-
-function base64url(text: string): string {
-  const bytes = new TextEncoder().encode(text);
-  let bin = '';
-  for (const b of bytes) bin += String.fromCharCode(b);
-  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
-}
-
-function unbase64url(s: string): string {
-  const bin = atob(s.replace(/-/g, '+').replace(/_/g, '/'));
-  return new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
 }
 
 /** Positions kept to 6 decimals: the link stays short and the cage the same to the eye. */
@@ -78,29 +67,18 @@ export function decodeState(text: string): TeachState {
   };
 }
 
-export function stateFromUrl(): string | null {
-  const m = /(?:^#|&)state=([A-Za-z0-9_-]+)/.exec(location.hash);
-  return m ? m[1] : null;
-}
+export { stateFromUrl };
 
 export function urlFor(s: TeachState): string {
-  return `${location.origin}${location.pathname}#state=${encodeState(s)}`;
+  return urlWithState(encodeState(s));
 }
 
 export function saveLocal(s: TeachState): void {
-  try {
-    localStorage.setItem(STORAGE_KEY, encodeState(s));
-  } catch {
-    // storage full or disabled: the URL still carries the state
-  }
+  saveText(STORAGE_KEY, encodeState(s));
 }
 
 export function loadLocal(): string | null {
-  try {
-    return localStorage.getItem(STORAGE_KEY);
-  } catch {
-    return null;
-  }
+  return loadText(STORAGE_KEY);
 }
 
 export function introSeen(): boolean {
