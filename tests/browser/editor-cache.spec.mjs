@@ -3,7 +3,7 @@
 // window.__coordCache) and deforms exactly as before; an entry damaged in IndexedDB is refused
 // by the library, computed again and replaced, never used.
 import { test } from '@playwright/test';
-import { assert, baseUrl, watchErrors } from './kit.mjs';
+import { assert, baseUrl, watchErrors, waitAutosaved } from './kit.mjs';
 
 test.describe.configure({ mode: 'serial' });
 
@@ -27,16 +27,7 @@ const checksum = () => page.evaluate(() => window.__editor.checksum());
 /** Waits until every computed precompute of this page load is in IndexedDB. */
 const stored = () => page.waitForFunction(() => window.__coordCache.stored >= window.__coordCache.computed, null, { timeout: 60_000 });
 /** Waits until the autosave holds the current state (localStorage has the state link's `#state=`). */
-const autosaved = () =>
-  page.waitForFunction(
-    () => {
-      const state = window.__editor.stateUrl().split('#state=')[1];
-      for (let i = 0; i < localStorage.length; i++) if (localStorage.getItem(localStorage.key(i)) === state) return true;
-      return false;
-    },
-    null,
-    { timeout: 20_000 },
-  );
+const autosaved = () => waitAutosaved(page);
 /** In the page: the stored entries, or (with `flip`) flips one byte in the middle of every stored shard first. */
 const entries = (flip = false) =>
   page.evaluate(async (flip) => {

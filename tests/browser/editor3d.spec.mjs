@@ -10,7 +10,7 @@
 import { test } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { CANVAS_ONLY, assert, baseUrl, colourStats, decodePng, pixelDiff, root, share, shots, watchErrors } from './kit.mjs';
+import { CANVAS_ONLY, assert, baseUrl, colourStats, decodePng, pixelDiff, root, share, shots, watchErrors, waitAutosaved } from './kit.mjs';
 
 test.describe.configure({ mode: 'serial' });
 
@@ -123,16 +123,7 @@ const importViaDialog = async (p, mesh, { cage = null, up = 'y', kind = 'box' } 
   await p.locator('#import-dialog').waitFor({ state: 'hidden', timeout: 10_000 });
 };
 /** Waits until the autosave holds the current state: a localStorage entry equal to the state link's `#state=`. */
-const autosaved = () =>
-  page.waitForFunction(
-    () => {
-      const state = window.__editor.stateUrl().split('#state=')[1];
-      for (let i = 0; i < localStorage.length; i++) if (localStorage.getItem(localStorage.key(i)) === state) return true;
-      return false;
-    },
-    null,
-    { timeout: 20_000 },
-  );
+const autosaved = () => waitAutosaved(page);
 /** Waits until IndexedDB keeps the imported model `id` (some object store holds a record with that id). */
 const modelStored = (id) =>
   page.waitForFunction(

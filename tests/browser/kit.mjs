@@ -78,3 +78,16 @@ export function watchErrors(page, errors, label = '') {
   });
   page.on('pageerror', (err) => errors.push(`${prefix}page error: ${err.message}`));
 }
+
+/** Waits until the editor's autosave holds its current state: a localStorage entry equal to the state link's `#state=`. */
+export function waitAutosaved(page) {
+  return page.waitForFunction(
+    () => {
+      const state = window.__editor.stateUrl().split('#state=')[1];
+      for (let i = 0; i < localStorage.length; i++) if (localStorage.getItem(localStorage.key(i)) === state) return true;
+      return false;
+    },
+    null,
+    { timeout: 20_000 },
+  );
+}
