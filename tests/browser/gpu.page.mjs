@@ -535,3 +535,65 @@ export async function badIndices(name, stride) {
   for (let i = 0; i < got.length; i++) rest = Math.max(rest, Math.abs(got[i] - m.points[i]));
   return { refusal, before, after, rest: rest / m.diameter };
 }
+
+/**
+ * A deformer on a device of its own whose device is destroyed (which resolves `device.lost`):
+ * one frame before, one in flight when the device goes, and one after; `lost` and
+ * `lostReason`; `dispose()` after the loss; and `createDeformer` (its device destroyed the same
+ * way) moving to the CPU, its points after the loss against the CPU f64 deformer's. Unhandled
+ * rejections on the page are counted.
+ */
+export async function deviceLoss(name, stride, seed) {
+  const m = await model(name, stride);
+  const unhandled = [];
+  const onUnhandled = (e) => unhandled.push(String(e.reason?.message ?? e.reason));
+  window.addEventListener('unhandledrejection', onUnhandled);
+  const cpu = CageDeformer.create(m.cage, m.points, { precision: 'f64' });
+  const random = rng(seed);
+  const params = { blend: 0.5, sigma: 0.3 };
+  const caught = async (p) => {
+    try {
+      await p;
+      return null;
+    } catch (e) {
+      return { name: e.name, code: e.code, message: e.message };
+    }
+  };
+  try {
+    const g = await GPUDeformer.create(cpu, { cage: m.cage });
+    const pose = randomPose(m, random);
+    const before = maxDiff(await g.deform(pose, params), cpu.deformF64(pose, params)) / m.diameter;
+    const reasonBefore = g.lostReason;
+    const inFlight = caught(g.deform(randomPose(m, random), params));
+    g.device.destroy();
+    const lost = await g.lost;
+    const flight = await inFlight;
+    const after = await caught(g.deform(pose, params));
+    const update = await caught((async () => g.update(pose, params))());
+    const timed = await caught(g.timeFrame(pose, params));
+    const live = g.liveBuffers;
+    const lostReason = g.lostReason;
+    g.dispose();
+    const disposed = { live: g.liveBuffers, again: await caught(g.deform(pose, params)) };
+
+    const d = await createDeformer(m.cage, m.points, { workers: 2 });
+    const backendBefore = d.backend;
+    const device = d.gpu.device;
+    const p1 = randomPose(m, random);
+    const first = maxDiff(await d.deform(p1, params), cpu.deformF64(p1, params)) / m.diameter;
+    const p2 = randomPose(m, random);
+    const pending = d.deform(p2, params);
+    device.destroy();
+    const during = maxDiff(await pending, cpu.deformF64(p2, params)) / m.diameter;
+    await new Promise((r) => setTimeout(r, 0));
+    const p3 = randomPose(m, random);
+    const fallback = maxDiff(await d.deform(p3, params), cpu.deformF64(p3, params)) / m.diameter;
+    const auto = { backendBefore, backend: d.backend, reason: d.reason, gpu: d.gpu, first, during, fallback };
+    d.dispose();
+    await new Promise((r) => setTimeout(r, 0));
+    return { before, reasonBefore, lost, lostReason, flight, after, update, timed, live, disposed, auto: { ...auto, gpu: auto.gpu === null }, unhandled };
+  } finally {
+    window.removeEventListener('unhandledrejection', onUnhandled);
+    cpu.dispose();
+  }
+}

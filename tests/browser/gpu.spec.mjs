@@ -168,6 +168,28 @@ test('gpu: 50 create/dispose cycles leave no buffer behind; a disposed deformer 
   assert(pageErrors().length === 0, pageErrors().join('\n'));
 });
 
+test('gpu: a lost device rejects with gpu-lost and its reason; createDeformer moves to the CPU workers and matches the CPU', async () => {
+  const r = await inPage((lib) => lib.deviceLoss('torus', 50, 21));
+  process.stdout.write(`  lost: '${r.lost}'; createDeformer after it: '${r.auto.reason}'\n`);
+  assert(r.before <= TOLERANCE, `before the loss: ${r.before.toExponential(2)} of the diameter`);
+  assert(r.reasonBefore === null, `lostReason before the loss: ${r.reasonBefore}`);
+  assert(typeof r.lost === 'string' && r.lost.length > 0 && r.lostReason === r.lost, `lost: '${r.lost}', lostReason: '${r.lostReason}'`);
+  for (const [what, e] of [['the frame in flight', r.flight], ['deform', r.after], ['update', r.update], ['timeFrame', r.timed]]) {
+    assert(e?.name === 'SomiglianaError' && e.code === 'gpu-lost', `${what} after the loss: ${JSON.stringify(e)}`);
+    assert(e.message.includes(`the GPU device was lost (${r.lost})`), `${what}: the message does not give the reason: ${e.message}`);
+  }
+  assert(r.live > 0 && r.disposed.live === 0, `buffers: ${r.live} live after the loss, ${r.disposed.live} after dispose`);
+  assert(r.disposed.again?.code === 'disposed', `deform after dispose: ${JSON.stringify(r.disposed.again)}`);
+  const a = r.auto;
+  assert(a.backendBefore === 'gpu' && a.backend === 'cpu' && a.gpu, `createDeformer: backend ${a.backendBefore}, then ${a.backend} (gpu gone: ${a.gpu})`);
+  assert(/^CPU, 2 workers: GPU device lost \(.+\)$/.test(a.reason), `reason after the loss: '${a.reason}'`);
+  for (const k of ['first', 'during', 'fallback']) assert(a[k] <= TOLERANCE, `createDeformer, ${k} frame: ${a[k].toExponential(2)} of the diameter`);
+  assert(r.unhandled.length === 0, `unhandled rejections: ${r.unhandled.join('; ')}`);
+  assert(pageErrors().length === 0, pageErrors().join('\n'));
+  const s = await inPage((lib) => lib.liveBuffers());
+  assert(s.error === null, `the shared device reported: ${s.error}`);
+});
+
 test('gpu: the editor deforms on the GPU, says so in its status line, and matches the CPU', async ({ browser }) => {
   const p = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const errs = [];
