@@ -3,11 +3,13 @@
 // bar, the explanation panel's seven steps (formulas that fit, a glossary that highlights, the
 // engine's own numbers), step 4's labels, the overlays' legend, undo/redo, the right-click menu,
 // autosave and share links, the flagging of a self-intersecting or clockwise cage, sliders,
-// edits, exports, a phone-sized and a small window, a non-image file, and a clean console
-// throughout. One serial story on one page: each test starts from the state the previous one
-// left (the phone, share-link and non-image checks open pages of their own).
+// edits, exports, your own picture (an undo step, kept over a reload, not in a link), a
+// phone-sized and a small window, a non-image file, and a clean console throughout. One serial
+// story on one page: each test starts from the state the previous one left (the phone,
+// share-link and non-image checks open pages of their own).
 import { test } from '@playwright/test';
 import { readFileSync } from 'node:fs';
+import pngjs from 'pngjs';
 import { join } from 'node:path';
 import { assert, baseUrl, colourStats, decodePng, pixelDiff, shots, twoFrames, watchErrors } from './kit.mjs';
 
@@ -534,7 +536,8 @@ test('teach: a phone (390×844) and a small window (800×600): nothing wider tha
   assert(o.scroll <= o.inner && (await phone.locator('#intro-card').boundingBox()).width <= 390, 'the first screen is wider than the phone');
   await phone.screenshot({ path: join(shots, 'teach-phone.png'), fullPage: true });
   await phone.click('#intro-close');
-  // A file that is not a picture: a typed, readable message, no console error.
+  // A file that is not a picture: a typed, readable message, no console error, no undo step.
+  const depth = await phone.evaluate(() => window.__teach.undoDepth);
   await phone.setInputFiles('#image', { name: 'notes.txt', mimeType: 'text/plain', buffer: Buffer.from('not a picture') });
   await phone.waitForSelector('#error:not([hidden])', { timeout: 10_000 });
   const title = (await phone.locator('#error-title').textContent()) ?? '';
@@ -542,6 +545,7 @@ test('teach: a phone (390×844) and a small window (800×600): nothing wider tha
   assert(/not-an-image/.test(title) && /notes\.txt/.test(message) && /PNG/.test(message), `error: ${title}: ${message}`);
   assert(!/InvalidStateError|DOMException/.test(title + message), `a raw browser error: ${title}: ${message}`);
   assert((await phone.evaluate(() => window.__teach.textureId)) === 'default', 'the picture changed');
+  assert((await phone.evaluate(() => window.__teach.undoDepth)) === depth, 'a file that is not a picture made an undo step');
   await phone.setViewportSize({ width: 800, height: 600 });
   await phone.evaluate(twoFrames);
   await phone.evaluate(twoFrames);
@@ -708,6 +712,66 @@ test('teach: export PNG and SVG', async () => {
   await settle();
   const diff = pixelDiff(before, await shot('mvc', 'teach-user-image'));
   assert(diff > 1000, `the user's image changed only ${diff} pixels`);
+});
+
+/** A 96×64 PNG of four coloured quadrants and a diagonal stripe, made here (nothing the page draws itself). */
+function quadrantsPng() {
+  const png = new pngjs.PNG({ width: 96, height: 64 });
+  const colours = [[220, 30, 30], [30, 160, 40], [30, 60, 220], [240, 200, 20]];
+  for (let y = 0; y < 64; y++) {
+    for (let x = 0; x < 96; x++) {
+      const c = Math.abs(x - 1.5 * y) < 4 ? [0, 0, 0] : colours[(x < 48 ? 0 : 1) + (y < 32 ? 0 : 2)];
+      png.data.set([...c, 255], 4 * (y * 96 + x));
+    }
+  }
+  return pngjs.PNG.sync.write(png);
+}
+
+test('teach: your own picture is one undo step (Ctrl+Z, Ctrl+Shift+Z), is kept over a reload, and the share link says it is not in it', async ({ browser }) => {
+  await page.selectOption('#content', 'grid');
+  await settle();
+  const before = { id: await T(() => window.__teach.textureId), depth: await T(() => window.__teach.undoDepth), img: await shot('somigliana', 'teach-own-before') };
+  await page.setInputFiles('#image', { name: 'quadrants.png', mimeType: 'image/png', buffer: quadrantsPng() });
+  await page.waitForFunction((id) => window.__teach.textureId !== id, before.id, { timeout: 10_000 });
+  await settle();
+  const loaded = { id: await T(() => window.__teach.textureId), depth: await T(() => window.__teach.undoDepth), img: await shot('somigliana', 'teach-own-loaded') };
+  assert(/^user/.test(loaded.id) && (await T(() => window.__teach.content)) === 'picture', `after loading: ${loaded.id}, content ${await T(() => window.__teach.content)}`);
+  assert(loaded.depth === before.depth + 1, `loading a picture made ${loaded.depth - before.depth} undo steps`);
+  assert(pixelDiff(before.img, loaded.img) > 1000, 'the loaded picture does not show');
+  await page.keyboard.press('Control+z');
+  await settle();
+  let now = await shot('somigliana', 'teach-own-undone');
+  assert((await T(() => window.__teach.textureId)) === before.id && (await T(() => window.__teach.content)) === 'grid', `Ctrl+Z gave picture ${await T(() => window.__teach.textureId)}, content ${await T(() => window.__teach.content)}`);
+  assert((await page.inputValue('#content')) === 'grid', 'the content menu does not show the undone content');
+  assert(pixelDiff(before.img, now) < 20, `after Ctrl+Z ${pixelDiff(before.img, now)} pixels differ from before the picture`);
+  await page.keyboard.press('Control+Shift+Z');
+  await settle();
+  now = await shot('somigliana', 'teach-own-redone');
+  assert((await T(() => window.__teach.textureId)) === loaded.id && (await T(() => window.__teach.content)) === 'picture', 'Ctrl+Shift+Z did not bring the picture back');
+  assert(pixelDiff(loaded.img, now) < 20, `after Ctrl+Shift+Z ${pixelDiff(loaded.img, now)} pixels differ from the loaded picture`);
+  // The share link: says plainly that the picture is not in it, and carries no picture.
+  await page.click('#share');
+  const note = (await page.locator('#share-note').textContent()) ?? '';
+  assert(/own picture is not in the link/.test(note), `the share note reads '${note}'`);
+  const url = await page.inputValue('#share-url');
+  const shared = JSON.parse(Buffer.from(url.split('#state=')[1], 'base64url').toString('utf8'));
+  assert(!('picture' in shared), `the link carries a picture: ${JSON.stringify(shared.picture)}`);
+  const other = await browser.newContext({ viewport: { width: 1500, height: 1000 }, deviceScaleFactor: 1 });
+  const op = await other.newPage();
+  const otherErrors = [];
+  watchErrors(op, otherErrors, 'shared');
+  await openTeach(op, url);
+  assert((await op.evaluate(() => window.__teach.textureId)) === 'default', 'another browser opening the link shows a picture it cannot have');
+  assert(otherErrors.length === 0, otherErrors.join('\n'));
+  await other.close();
+  // The autosave keeps the picture (IndexedDB) and the reload shows it again.
+  await page.waitForFunction((id) => window.__teach.storedPicture === id, loaded.id, { timeout: 10_000 });
+  await page.reload({ waitUntil: 'load' });
+  await page.waitForFunction(() => window.__teach?.ready === true, null, { timeout: 30_000 });
+  await settle();
+  now = await shot('somigliana', 'teach-own-reloaded');
+  assert((await T(() => window.__teach.textureId)) === loaded.id, `after a reload the picture is ${await T(() => window.__teach.textureId)}`);
+  assert(pixelDiff(loaded.img, now) < 0.01 * now.width * now.height, `after a reload ${pixelDiff(loaded.img, now)} pixels differ from the loaded picture`);
 });
 
 test('teach: no console errors, page errors or error panel during the whole run', async () => {

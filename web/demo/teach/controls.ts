@@ -8,7 +8,9 @@ import { exportPng, exportSvg } from './export.ts';
 import { PRESETS, twiceArea } from './geometry.ts';
 import { showError, ui } from './page.ts';
 import { setStep } from './steps.ts';
-import { markIntroSeen, TeachError, urlFor } from './state.ts';
+import { DEFAULT_PICTURE } from './picture.ts';
+import { markIntroSeen, urlFor } from './state.ts';
+import type { TeachState } from './state.ts';
 import type { Method } from '../../src/index.ts';
 import type { Teach } from './teach.ts';
 
@@ -41,28 +43,18 @@ export function fillPickOptions(app: Teach): void {
   ui.pick.value = `${app.pick.kind === 'vertex' ? 'v' : 'e'}${app.pick.index}`;
 }
 
-/** Uses the user's picture (at most 1024 px on a side) as the content. */
-async function loadImage(app: Teach, file: File): Promise<void> {
-  let bitmap: ImageBitmap;
-  try {
-    bitmap = await createImageBitmap(file);
-  } catch {
-    const type = file.type ? ` (${file.type})` : '';
-    throw new TeachError(
-      'not-an-image',
-      `teach: “${file.name}”${type} is not a picture this browser can read; choose a PNG, JPEG, GIF, WebP or BMP file. The current picture stays.`,
-    );
-  }
-  const k = Math.min(1, 1024 / Math.max(bitmap.width, bitmap.height));
-  const c = document.createElement('canvas');
-  c.width = Math.max(1, Math.round(bitmap.width * k));
-  c.height = Math.max(1, Math.round(bitmap.height * k));
-  c.getContext('2d')!.drawImage(bitmap, 0, 0, c.width, c.height);
-  bitmap.close();
-  app.texture = { image: c, canvas: c, id: `user${Date.now()}`, width: c.width, height: c.height };
-  app.content = 'picture';
-  ui.content.value = 'picture';
-  if (app.validation.ok) app.build();
+/** Shows a state's settings in the controls (an undo, a redo, a link). */
+export function showSettings(s: TeachState): void {
+  ui.nu.value = String(s.params.nu);
+  ui.blend.value = String(s.params.blend);
+  ui.sigma.value = String(s.params.sigma);
+  ui.bulging.value = s.params.bulging;
+  ui.rotations.value = s.params.rotations;
+  ui.nuValue.textContent = s.params.nu.toFixed(2);
+  ui.blendValue.textContent = s.params.blend.toFixed(2);
+  ui.sigmaValue.textContent = s.params.sigma.toFixed(2);
+  ui.content.value = s.content;
+  if (s.preset in PRESETS) ui.preset.value = s.preset;
 }
 
 export function bindControls(app: Teach): void {
@@ -87,7 +79,8 @@ export function bindControls(app: Teach): void {
   });
   ui.image.addEventListener('change', () => {
     const file = ui.image.files?.[0];
-    if (file) loadImage(app, file).catch(showError);
+    ui.image.value = ''; // choosing the same file again (after an undo) is a change again
+    if (file) app.loadPicture(file).catch(showError);
   });
   ui.pick.addEventListener('change', () => {
     const v = ui.pick.value;
@@ -133,9 +126,11 @@ export function bindControls(app: Teach): void {
     ui.shareBox.hidden = false;
     ui.shareUrl.value = url;
     ui.shareUrl.select();
-    ui.shareNote.textContent = 'The page’s address carries this state too; it is also kept for your next visit.';
+    // A picture cannot go into a link: say so whenever the user's own is shown.
+    const own = app.texture.id !== DEFAULT_PICTURE ? ' Your own picture is not in the link: whoever opens it sees the default picture (this browser keeps yours for your next visit).' : '';
+    ui.shareNote.textContent = `The page’s address carries this state too; it is also kept for your next visit.${own}`;
     navigator.clipboard?.writeText(url).then(
-      () => (ui.shareNote.textContent = 'Copied to the clipboard. The page’s address carries this state too.'),
+      () => (ui.shareNote.textContent = `Copied to the clipboard. The page’s address carries this state too.${own}`),
       () => undefined,
     );
   });

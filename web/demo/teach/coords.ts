@@ -1,6 +1,6 @@
 // The content and its coordinates: the grid mesh and the glyph outline inside the cage, their
 // texture coordinates, each method's stored coordinates (read back row by row for the field
-// view), the accuracy readouts, and the chosen coordinate's values as a heat map.
+// view), the accuracy and area readouts, and the chosen coordinate's values as a heat map.
 import { CageDeformer } from '../../src/index.ts';
 import type { Cage } from '../../src/index.ts';
 import { traceGlyph } from './artwork.ts';
@@ -146,6 +146,31 @@ export function measureAccuracy(app: Teach): void {
     let err = 0;
     for (let i = 0; i < rep.length; i++) err = Math.max(err, Math.abs(rep[i] - app.points[i]));
     app.readouts[m] = { area: 1, flipped: 0, pou: d.partitionOfUnityError(app.params.nu), repro: err };
+  }
+}
+
+/** Each method's area change of the content mesh (deformed over rest) and its folded-over triangles. */
+export function measureArea(app: Teach): void {
+  if (!app.mesh) return;
+  const t = app.mesh.triangles;
+  const P = app.mesh.points;
+  const area = (q: ArrayLike<number>, a: number, b: number, c: number): number =>
+    (q[2 * b] - q[2 * a]) * (q[2 * c + 1] - q[2 * a + 1]) - (q[2 * c] - q[2 * a]) * (q[2 * b + 1] - q[2 * a + 1]);
+  let rest = 0;
+  for (let k = 0; k < t.length; k += 3) rest += area(P, t[k], t[k + 1], t[k + 2]);
+  for (const m of METHODS) {
+    const o = app.out[m];
+    const r = app.readouts[m];
+    if (!o || !r) continue;
+    let now = 0;
+    let flipped = 0;
+    for (let k = 0; k < t.length; k += 3) {
+      const a = area(o, t[k], t[k + 1], t[k + 2]);
+      now += a;
+      if (a < 0) flipped++;
+    }
+    r.area = now / rest;
+    r.flipped = flipped;
   }
 }
 

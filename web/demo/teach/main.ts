@@ -17,7 +17,7 @@ import { openIntro } from './controls.ts';
 import type { Highlight } from './explain.ts';
 import type { LabelBox, LegendItem } from './overlays.ts';
 import type { Pose } from './pose.ts';
-import { decodeState, introSeen, loadLocal, stateFromUrl } from './state.ts';
+import { introSeen, openingState } from './state.ts';
 import { toScreen } from './scene.ts';
 import type { Content, Mode, Pick } from './scene.ts';
 import { Teach } from './teach.ts';
@@ -36,6 +36,8 @@ interface TeachHooks {
   readonly draws: number;
   /** Id of the picture in use: 'default' or 'user…' after loading an image. */
   readonly textureId: string;
+  /** Id of the picture kept in IndexedDB for the next visit (null: none written yet). */
+  readonly storedPicture: string | null;
   /** Cage vertex positions of a panel, in client (viewport) CSS pixels. */
   screen(method: Method): { x: number; y: number }[];
   /** A world point in a panel's client coordinates. */
@@ -96,6 +98,9 @@ function hooks(app: Teach): TeachHooks {
     },
     get textureId() {
       return app.textureId;
+    },
+    get storedPicture() {
+      return app.pictures.stored;
     },
     screen(m) {
       const r = ui.canvases[m].getBoundingClientRect();
@@ -160,16 +165,17 @@ function hooks(app: Teach): TeachHooks {
 async function main(): Promise<void> {
   await init();
   const app = new Teach();
-  // The state of the link, else of the last visit, else the chosen preset.
-  const saved = stateFromUrl() ?? loadLocal();
+  // The state of the link, else of the last visit (with its picture), else the chosen preset.
   let restored = false;
-  if (saved) {
-    try {
-      app.applyState(decodeState(saved));
+  try {
+    const s = openingState();
+    if (s) {
+      await app.pictures.restore(s.picture); // not found: the default picture
+      app.applyState(s);
       restored = true;
-    } catch (e) {
-      showError(e);
     }
+  } catch (e) {
+    showError(e);
   }
   if (!restored) {
     app.preset = ui.preset.value;

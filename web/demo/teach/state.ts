@@ -1,6 +1,7 @@
 // The teaching tool's state as the user edits it (rest and deformed cage, parameters, content,
-// preset): the undo and redo history of every edit, its autosave in localStorage, and its
-// encoding in the URL (`#state=…`, base64url JSON) for a share link, like the editor's.
+// preset, picture): the undo and redo history of every edit, its autosave in localStorage, and
+// its encoding in the URL (`#state=…`, base64url JSON) for a share link, like the editor's. A
+// user's picture is named by its id (picture.ts keeps the pixels): in the autosave, not in a link.
 
 import type { Bulging, DeformParams } from '../../src/index.ts';
 import type { Content } from './scene.ts';
@@ -12,6 +13,8 @@ export interface TeachState {
   params: Required<DeformParams>;
   content: Content;
   preset: string;
+  /** The picture's id (picture.ts): 'default', or a user's picture; never in a link. */
+  picture: string;
 }
 
 const VERSION = 1;
@@ -33,8 +36,10 @@ export class TeachError extends Error {
 /** Positions kept to 6 decimals: the link stays short and the cage the same to the eye. */
 const round = (v: ArrayLike<number>): number[] => Array.from(v, (x) => Math.round(x * 1e6) / 1e6);
 
-export function encodeState(s: TeachState): string {
-  return base64url(JSON.stringify({ v: VERSION, ...s, rest: round(s.rest), deformed: round(s.deformed) }));
+/** The state as text; with `withPicture`, the picture's id too (the autosave; a link has none). */
+export function encodeState(s: TeachState, withPicture = false): string {
+  const { picture, ...shared } = s;
+  return base64url(JSON.stringify({ v: VERSION, ...shared, rest: round(s.rest), deformed: round(s.deformed), ...(withPicture ? { picture } : {}) }));
 }
 
 /** Decodes and checks a state; throws a readable TeachError on anything else. */
@@ -64,21 +69,34 @@ export function decodeState(text: string): TeachState {
     },
     content: CONTENTS.includes(o.content as Content) ? (o.content as Content) : 'picture',
     preset: typeof o.preset === 'string' ? o.preset : '',
+    picture: typeof o.picture === 'string' && /^user[\w-]{1,40}$/.test(o.picture) ? o.picture : 'default',
   };
 }
-
-export { stateFromUrl };
 
 export function urlFor(s: TeachState): string {
   return urlWithState(encodeState(s));
 }
 
 export function saveLocal(s: TeachState): void {
-  saveText(STORAGE_KEY, encodeState(s));
+  saveText(STORAGE_KEY, encodeState(s, true));
 }
 
-export function loadLocal(): string | null {
-  return loadText(STORAGE_KEY);
+/**
+ * The state to open: the link's, else the last visit's (null: neither). A link showing the last
+ * visit's very state (a reload: the address carries the state) gets that visit's picture back.
+ */
+export function openingState(): TeachState | null {
+  const link = stateFromUrl();
+  const local = loadText(STORAGE_KEY);
+  if (!link) return local ? decodeState(local) : null;
+  const s = decodeState(link);
+  try {
+    const last = local ? decodeState(local) : null;
+    if (last && same({ ...last, picture: s.picture }, s)) s.picture = last.picture;
+  } catch {
+    // an unreadable autosave: the link alone
+  }
+  return s;
 }
 
 export function introSeen(): boolean {
@@ -113,6 +131,10 @@ export class History {
   }
   get depth(): number {
     return this.past.length;
+  }
+  /** Every state it holds (the past, the current one, the future). */
+  get states(): TeachState[] {
+    return [...this.past, this.current, ...this.future];
   }
 
   /** Records `now` as the state after an edit; false when nothing changed. */

@@ -3,12 +3,12 @@
 // the frame loop that redraws the three panels, and the undo history of every edit (autosaved,
 // and carried by the URL). Around it: coords.ts (content and coordinates), controls.ts (the
 // toolbar and side panel), input.ts (the mouse on the panels), steps.ts (the explanation),
-// pose.ts (the engine's pose values), state.ts (history and links), export.ts (PNG and SVG).
+// pose.ts (the engine's pose values), state.ts (history and links), picture.ts (the user's
+// picture, kept outside the link), export.ts (PNG and SVG).
 import { Cage, CageError } from '../../src/index.ts';
 import type { Bulging, CageDeformer, Method, Rotations } from '../../src/index.ts';
-import { bindControls, fillPickOptions, showValidation } from './controls.ts';
-import { buildContent, disposeDeformers } from './coords.ts';
-import { defaultPicture } from './artwork.ts';
+import { bindControls, fillPickOptions, showSettings, showValidation } from './controls.ts';
+import { buildContent, disposeDeformers, measureArea } from './coords.ts';
 import { findDefects, reversed } from './geometry.ts';
 import type { Defects, GridMesh } from './geometry.ts';
 import { bindInput } from './input.ts';
@@ -16,12 +16,13 @@ import { CanvasPainter } from './painter.ts';
 import { enginePose } from './pose.ts';
 import type { Pose, V2 } from './pose.ts';
 import type { Highlight } from './explain.ts';
+import { DEFAULT_PICTURE, Pictures, readPicture } from './picture.ts';
+import type { Picture } from './picture.ts';
 import { History, saveLocal, urlFor } from './state.ts';
 import type { TeachState } from './state.ts';
-import { PRESETS } from './geometry.ts';
 import { drawPanel } from './render.ts';
 import { METHODS } from './scene.ts';
-import type { Content, Mode, PanelData, Pick, Scene, Texture, View } from './scene.ts';
+import type { Content, Mode, PanelData, Pick, Scene, View } from './scene.ts';
 import { buildStepButtons, updateNumbers } from './steps.ts';
 import { showError, ui } from './page.ts';
 import type { LabelBox, LegendItem } from './overlays.ts';
@@ -68,7 +69,9 @@ export class Teach {
   points = new Float64Array(0);
   uv: Float64Array | null = null;
   glyphLoops: { start: number; count: number }[] = [];
-  texture: Texture & { canvas: HTMLCanvasElement };
+  /** The picture in use, and every picture the undo history names. */
+  texture: Picture;
+  readonly pictures = new Pictures();
   deformers: Partial<Record<Method, CageDeformer>> = {};
   /** Each method's stored coordinates of every point, `rowLength` numbers per point. */
   rows: Partial<Record<Method, Float64Array>> = {};
@@ -109,8 +112,7 @@ export class Teach {
   }
 
   constructor() {
-    const pic = defaultPicture();
-    this.texture = { image: pic, canvas: pic, id: 'default', width: pic.width, height: pic.height };
+    this.texture = this.pictures.get(DEFAULT_PICTURE);
     const blank = { cx: 0, cy: 0, scale: 1, width: 1, height: 1 };
     this.views = { mvc: { ...blank }, green: { ...blank }, somigliana: { ...blank } };
     buildStepButtons(this);
@@ -190,34 +192,14 @@ export class Teach {
       const p = this.probe;
       this.probeOut = { x: [this.points[2 * p], this.points[2 * p + 1]], library: [som[2 * p], som[2 * p + 1]] };
     }
-    // Area change of the content mesh and fold-overs.
-    const t = this.mesh.triangles;
-    const P = this.mesh.points;
-    const area = (q: ArrayLike<number>, a: number, b: number, c: number): number =>
-      (q[2 * b] - q[2 * a]) * (q[2 * c + 1] - q[2 * a + 1]) - (q[2 * c] - q[2 * a]) * (q[2 * b + 1] - q[2 * a + 1]);
-    let rest = 0;
-    for (let k = 0; k < t.length; k += 3) rest += area(P, t[k], t[k + 1], t[k + 2]);
-    for (const m of METHODS) {
-      const o = this.out[m];
-      const r = this.readouts[m];
-      if (!o || !r) continue;
-      let now = 0;
-      let flipped = 0;
-      for (let k = 0; k < t.length; k += 3) {
-        const a = area(o, t[k], t[k + 1], t[k + 2]);
-        now += a;
-        if (a < 0) flipped++;
-      }
-      r.area = now / rest;
-      r.flipped = flipped;
-    }
+    measureArea(this);
     this.requestFrame();
   }
 
   // --- history, autosave and links -----------------------------------------------------------
 
   snapshot(): TeachState {
-    return { rest: Array.from(this.rest), deformed: Array.from(this.deformed), params: { ...this.params }, content: this.content, preset: this.preset };
+    return { rest: Array.from(this.rest), deformed: Array.from(this.deformed), params: { ...this.params }, content: this.content, preset: this.preset, picture: this.texture.id };
   }
 
   /** After an edit: records it for undo, and saves it (localStorage and the URL). */
@@ -225,7 +207,20 @@ export class Teach {
     const s = this.snapshot();
     if (!this.history) this.history = new History(s);
     else this.history.commit(s);
+    this.pictures.keepOnly(this.history.states.map((h) => h.picture));
     this.save(s);
+  }
+
+  /** Shows the user's picture from `file` as the content: one undo step. */
+  async loadPicture(file: File): Promise<void> {
+    const p = await readPicture(file);
+    this.pictures.add(p);
+    this.texture = p;
+    this.content = 'picture';
+    ui.content.value = 'picture';
+    if (this.validation.ok) this.build();
+    this.requestFrame();
+    this.commit();
   }
 
   save(s: TeachState = this.snapshot()): void {
@@ -235,6 +230,7 @@ export class Teach {
       // a sandboxed frame may refuse: the localStorage copy remains
     }
     saveLocal(s);
+    this.pictures.persist(this.texture);
     this.updateHistoryButtons();
   }
 
@@ -243,21 +239,13 @@ export class Teach {
     ui.redo.disabled = !this.history?.canRedo;
   }
 
-  /** Shows a state: controls, content and both cages. */
+  /** Shows a state: controls, content, its picture and both cages. */
   applyState(s: TeachState): void {
     this.params = { ...s.params };
-    ui.nu.value = String(s.params.nu);
-    ui.blend.value = String(s.params.blend);
-    ui.sigma.value = String(s.params.sigma);
-    ui.bulging.value = s.params.bulging;
-    ui.rotations.value = s.params.rotations;
-    ui.nuValue.textContent = s.params.nu.toFixed(2);
-    ui.blendValue.textContent = s.params.blend.toFixed(2);
-    ui.sigmaValue.textContent = s.params.sigma.toFixed(2);
     this.content = s.content;
-    ui.content.value = s.content;
     this.preset = s.preset;
-    if (s.preset in PRESETS) ui.preset.value = s.preset;
+    this.texture = this.pictures.get(s.picture);
+    showSettings(s);
     this.drawing = [];
     this.mode = 'edit';
     this.setRest(Float64Array.from(s.rest), Float64Array.from(s.deformed));
