@@ -3,7 +3,7 @@
 // - any well-formed version-1 link with garbage fields decodes to a valid state whose every
 //   field is either the link's (when valid) or the fallback's, clamped into range;
 // - no string makes decodeState hang or throw anything but its readable error about an
-//   unreadable link or an unknown version;
+//   unreadable link or an unknown version (a typed StateError with its code);
 // - applyDelta / cageDelta invert each other and ignore indices out of range.
 import fc from 'fast-check';
 import { join } from 'node:path';
@@ -60,7 +60,10 @@ function expectValid(s: EditorState): void {
 }
 
 /** decodeState's own errors: an unreadable link, or a version this editor does not read. */
-const STATE_ERROR = /^the shared state (in the link is not readable \(truncated or edited link\?\)|has version .*, this editor reads version 1)$/;
+const STATE_ERROR = {
+  'bad-state': /^editor: the state in the link is not readable \(truncated or edited\?\); the editor opens the sample bar instead$/,
+  'state-version': /^editor: the state in the link has version .*, this editor reads version 1; the editor opens the sample bar instead$/,
+} as Record<string, RegExp>;
 
 describe('editor URL state (fast-check)', () => {
   it('encode then decode gives the same state', () => {
@@ -126,8 +129,9 @@ describe('editor URL state (fast-check)', () => {
           expectValid(o.value as EditorState);
           return;
         }
-        expect(o.ctor, seeded(`decodeState threw ${o.ctor}: ${o.message}`)).toBe('Error');
-        expect(o.message, seeded('decodeState threw a message of its own')).toMatch(STATE_ERROR);
+        expect(o.ctor, seeded(`decodeState threw ${o.ctor}: ${o.message}`)).toBe('StateError');
+        expect(Object.keys(STATE_ERROR), seeded(`decodeState threw code ${String(o.code)}`)).toContain(o.code);
+        expect(o.message, seeded('decodeState threw a message of its own')).toMatch(STATE_ERROR[o.code as string]);
       }),
       params(800),
     );

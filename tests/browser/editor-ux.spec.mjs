@@ -3,8 +3,9 @@
 // layout at 800×600 and on a phone, σ and bulging, handles over the gizmo, the status line's
 // idle and precompute states, undo of every setting (kept over a reload), arrow keys, focus
 // rings and Tab order, and the cage tools (soft selection, X-mirror, numeric entry, pivots,
-// lasso, picking hidden handles, hide and x-ray, the influence view). One serial story on one
-// page, as the other editor suites; WebGL runs on SwiftShader: waits are generous.
+// lasso, picking hidden handles, hide and x-ray, the influence view), and a damaged state link
+// (a typed message, the sample bar, still usable). One serial story on one page, as the other
+// editor suites; WebGL runs on SwiftShader: waits are generous.
 import { test } from '@playwright/test';
 import { join } from 'node:path';
 import { CANVAS_ONLY, assert, baseUrl, decodePng, pixelDiff, share, shots, watchErrors } from './kit.mjs';
@@ -665,6 +666,40 @@ test('ux: the influence view paints the weight of the selected cage vertex, with
   const after = share(await shot('ux-influence-off'), isOrange);
   assert(after > 0.9 * plain && plain > 0.02, `the mesh stays painted after the influence view is off (orange ${after}, before ${plain})`);
   assert(await page.locator('#influence-bar').isHidden(), 'the colour bar stays');
+});
+
+test('ux: a damaged #state= link shows a typed, readable message and opens the sample bar, which works', async ({ browser }) => {
+  // A context of its own: its autosave must not replace the story's.
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  const p = await ctx.newPage();
+  const own = [];
+  watchErrors(p, own, 'damaged link');
+  const good = await hook(() => window.__editor.stateUrl());
+  const damaged = `${good.split('#')[0]}#state=${good.split('#state=')[1].slice(0, 17)}x`;
+  await p.goto(damaged, { waitUntil: 'load' });
+  await p.waitForFunction(() => window.__editor?.ready === true, null, { timeout: 90_000 });
+  await p.evaluate(() => window.__editor.settled());
+  await p.waitForSelector('#error:not([hidden])', { timeout: 10_000 });
+  const title = (await p.locator('#error-title').textContent()) ?? '';
+  const message = (await p.locator('#error-message').textContent()) ?? '';
+  assert(/StateError \[bad-state\]/.test(title) && /state in the link is not readable/.test(message) && /sample bar/.test(message), `a damaged link shows '${title}: ${message}'`);
+  assert(!/SyntaxError|InvalidCharacterError|DOMException|JSON/.test(title + message), `a raw parser error: ${title}: ${message}`);
+  assert((await p.evaluate(() => window.__editor.model)) === 'bar', 'no sample bar after a damaged link');
+  // Still usable: the message closes, and an arrow key moves a selected handle (one undo step).
+  await p.click('#error-close');
+  assert(await p.locator('#error').isHidden(), 'the message does not close');
+  await p.evaluate(() => window.__editor.select([0]));
+  const c0 = await p.evaluate(() => window.__editor.cage());
+  await p.locator('#view').focus();
+  await p.keyboard.press('ArrowRight');
+  await p.evaluate(() => window.__editor.settled());
+  const c1 = await p.evaluate(() => window.__editor.cage());
+  assert(c1.some((x, i) => x !== c0[i]), 'after a damaged link the arrow key moves nothing');
+  await p.keyboard.press('Control+z');
+  await p.evaluate(() => window.__editor.settled());
+  assert(JSON.stringify(await p.evaluate(() => window.__editor.cage())) === JSON.stringify(c0), 'after a damaged link undo does not work');
+  assert(own.length === 0, own.join('\n'));
+  await ctx.close();
 });
 
 test('ux: no console errors or page errors during the whole run', async () => {

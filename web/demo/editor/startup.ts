@@ -15,12 +15,13 @@ export async function startEditor(ed: Editor, defaults: EditorState): Promise<vo
   ed.models = await loadModelIndex();
   const history = readHistory();
   let state = defaults;
-  const saved = stateFromUrl() ?? loadLocal();
+  const link = stateFromUrl();
+  const saved = link ?? loadLocal();
   if (saved) {
     try {
-      state = decodeState(saved, defaults);
+      state = decodeState(saved, defaults, link ? 'the link' : 'the autosave of your last visit');
     } catch (e) {
-      notice(`The saved state was ignored: ${(e as Error).message}`);
+      showError(e); // a StateError: typed, shown in the error panel; the defaults open
     }
   }
   let custom: Model | null = null;

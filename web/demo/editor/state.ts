@@ -31,6 +31,19 @@ export interface EditorState {
   anim?: AnimState | null;
 }
 
+/**
+ * A saved state the editor cannot read (a truncated or edited link, or another version): typed,
+ * so that the page shows it in its error panel, not the console, and opens the default instead.
+ */
+export class StateError extends Error {
+  readonly code: 'bad-state' | 'state-version';
+  constructor(code: StateError['code'], message: string) {
+    super(message);
+    this.name = 'StateError';
+    this.code = code;
+  }
+}
+
 const VERSION = 1;
 const STORAGE_KEY = 'somigliana.editor.state';
 const METHODS: readonly Method[] = ['somigliana', 'green', 'mvc'];
@@ -59,16 +72,19 @@ export function encodeState(s: EditorState): string {
   return base64url(JSON.stringify({ v: VERSION, ...s }));
 }
 
-/** Decodes and validates a state; throws a readable error on garbage. */
-export function decodeState(text: string, fallback: EditorState): EditorState {
+/**
+ * Decodes and validates a state; throws a StateError on garbage. `source` names where the text
+ * came from in the message ('the link', or the autosave of the last visit).
+ */
+export function decodeState(text: string, fallback: EditorState, source = 'the link'): EditorState {
   let raw: unknown;
   try {
     raw = JSON.parse(unbase64url(text));
   } catch {
-    throw new Error('the shared state in the link is not readable (truncated or edited link?)');
+    throw new StateError('bad-state', `editor: the state in ${source} is not readable (truncated or edited?); the editor opens the sample bar instead`);
   }
   const o = (raw ?? {}) as Partial<EditorState> & { v?: number };
-  if (o.v !== VERSION) throw new Error(`the shared state has version ${String(o.v)}, this editor reads version ${VERSION}`);
+  if (o.v !== VERSION) throw new StateError('state-version', `editor: the state in ${source} has version ${String(o.v)}, this editor reads version ${VERSION}; the editor opens the sample bar instead`);
   const num = (x: unknown, d: number): number => (typeof x === 'number' && Number.isFinite(x) ? x : d);
   const p = (o.params ?? {}) as Partial<EditorParams>;
   return {
