@@ -190,55 +190,83 @@ test('gpu: a lost device rejects with gpu-lost and its reason; createDeformer mo
   assert(s.error === null, `the shared device reported: ${s.error}`);
 });
 
-test('gpu: the editor deforms on the GPU, says so in its status line, and matches the CPU', async ({ browser }) => {
+/** Drags the editor's first three cage handles by (dx, −dx) and returns its status line and
+ * its mesh against the CPU f64 deformation of the dragged cage (bar.obj at rest). */
+async function dragAndCompare(p, dx) {
+  await p.evaluate(() => window.__editor.select([0, 1, 2]));
+  await p.evaluate(() => window.__editor.settled());
+  const at = await p.evaluate(() => window.__editor.pivotScreen());
+  assert(at, 'no gizmo for a selection');
+  const box = await p.locator('#view').boundingBox();
+  await p.mouse.move(box.x + at.x + 3, box.y + at.y + 3);
+  await p.mouse.move(box.x + at.x, box.y + at.y);
+  await p.mouse.down();
+  await p.mouse.move(box.x + at.x + dx, box.y + at.y - dx, { steps: 6 });
+  await p.mouse.up();
+  await p.evaluate(() => window.__editor.settled());
+  return p.evaluate(
+    async ([url]) => {
+      const ed = window.__editor;
+      const { Cage, CageDeformer, init } = await import(url);
+      await init();
+      const state = JSON.parse(new TextDecoder().decode(Uint8Array.from(atob(ed.stateUrl().split('#state=')[1].replace(/-/g, '+').replace(/_/g, '/')), (c) => c.charCodeAt(0))));
+      const rest = ed.restCage();
+      const cage = Cage.mesh(rest, ed.cageFaces());
+      const mesh = ed.meshPositions();
+      // The editor's mesh at rest is bar.obj (y-up, as the editor's frame).
+      const obj = await (await fetch('/models/bar.obj')).text();
+      const points = obj.split('\n').filter((l) => l.startsWith('v ')).flatMap((l) => l.trim().split(/\s+/).slice(1, 4).map(Number));
+      const cpu = CageDeformer.create(cage, points, { precision: 'f64' });
+      const want = cpu.deformF64(ed.cage(), state.params ?? {});
+      let dev = 0;
+      let moved = 0;
+      for (let i = 0; i < want.length; i++) {
+        dev = Math.max(dev, Math.abs(want[i] - mesh[i]));
+        moved = Math.max(moved, Math.abs(points[i] - mesh[i]));
+      }
+      cpu.dispose();
+      cage.dispose();
+      return { hud: document.getElementById('hud').textContent, dev, moved, n: want.length / 3, params: state.params };
+    },
+    [`/@fs${root}/web/src/index.ts`],
+  );
+}
+
+test('gpu: the editor deforms on the GPU, says so in its status line, and matches the CPU; when its device is lost it deforms on the CPU workers and says why', async ({ browser }) => {
   const p = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const errs = [];
   watchErrors(p, errs, 'editor');
+  // The page's WebGPU devices, so that the test can destroy the editor's.
+  await p.addInitScript(() => {
+    const request = GPUAdapter.prototype.requestDevice;
+    window.__devices = [];
+    GPUAdapter.prototype.requestDevice = async function (...args) {
+      const d = await request.apply(this, args);
+      window.__devices.push(d);
+      return d;
+    };
+  });
   try {
     await p.goto(baseUrl(), { waitUntil: 'load' });
     await p.waitForFunction(() => window.__editor?.ready === true, null, { timeout: 90_000 });
     await p.waitForFunction(() => /deforms on GPU \(.+\)/.test(document.getElementById('hud').textContent), null, { timeout: 60_000 });
-    await p.evaluate(() => window.__editor.select([0, 1, 2]));
-    await p.evaluate(() => window.__editor.settled());
-    const at = await p.evaluate(() => window.__editor.pivotScreen());
-    assert(at, 'no gizmo for a selection');
-    const box = await p.locator('#view').boundingBox();
-    await p.mouse.move(box.x + at.x + 3, box.y + at.y + 3);
-    await p.mouse.move(box.x + at.x, box.y + at.y);
-    await p.mouse.down();
-    await p.mouse.move(box.x + at.x + 40, box.y + at.y - 40, { steps: 6 });
-    await p.mouse.up();
-    await p.evaluate(() => window.__editor.settled());
-    const r = await p.evaluate(
-      async ([url]) => {
-        const ed = window.__editor;
-        const { Cage, CageDeformer, init } = await import(url);
-        await init();
-        const state = JSON.parse(new TextDecoder().decode(Uint8Array.from(atob(ed.stateUrl().split('#state=')[1].replace(/-/g, '+').replace(/_/g, '/')), (c) => c.charCodeAt(0))));
-        const rest = ed.restCage();
-        const cage = Cage.mesh(rest, ed.cageFaces());
-        const mesh = ed.meshPositions();
-        // The editor's mesh at rest is bar.obj (y-up, as the editor's frame).
-        const obj = await (await fetch('/models/bar.obj')).text();
-        const points = obj.split('\n').filter((l) => l.startsWith('v ')).flatMap((l) => l.trim().split(/\s+/).slice(1, 4).map(Number));
-        const cpu = CageDeformer.create(cage, points, { precision: 'f64' });
-        const want = cpu.deformF64(ed.cage(), state.params ?? {});
-        let dev = 0;
-        let moved = 0;
-        for (let i = 0; i < want.length; i++) {
-          dev = Math.max(dev, Math.abs(want[i] - mesh[i]));
-          moved = Math.max(moved, Math.abs(points[i] - mesh[i]));
-        }
-        cpu.dispose();
-        cage.dispose();
-        return { hud: document.getElementById('hud').textContent, dev, moved, n: want.length / 3, params: state.params };
-      },
-      [`/@fs${root}/web/src/index.ts`],
-    );
+    const r = await dragAndCompare(p, 40);
     assert(/deforms on GPU \(.+\)/.test(r.hud) && /render \d+\.\d ms/.test(r.hud) && /deform \d+\.\d ms/.test(r.hud), `status line: '${r.hud}'`);
     assert(r.moved > 1e-3, `the mesh did not follow the cage (${r.moved})`);
     assert(r.dev <= 1e-5 * 4.4, `editor mesh vs CPU f64: ${r.dev} (params ${JSON.stringify(r.params)})`);
+
+    const devices = await p.evaluate(() => window.__devices.length);
+    assert(devices === 1, `the editor requested ${devices} devices`);
+    await p.evaluate(() => window.__devices[0].destroy());
+    await p.waitForFunction(() => /deforms on CPU, \d+ workers?: GPU device lost \(.+\)/.test(document.getElementById('hud').textContent), null, { timeout: 20_000 });
+    const s = await dragAndCompare(p, -60);
+    process.stdout.write(`  editor after the loss: '${/deforms on [^·]*/.exec(s.hud)?.[0]}'\n`);
+    assert(/deforms on CPU, \d+ workers?: GPU device lost \(.+\)/.test(s.hud), `status line after the loss: '${s.hud}'`);
+    assert(Math.abs(s.moved - r.moved) > 1e-3 && s.moved > 1e-3, `the mesh did not follow the cage after the loss (moved ${s.moved}, before ${r.moved})`);
+    assert(s.dev <= 1e-5 * 4.4, `editor mesh after the loss vs CPU f64: ${s.dev} (params ${JSON.stringify(s.params)})`);
     assert(errs.filter((e) => !e.includes('/favicon.ico')).length === 0, errs.join('\n'));
+    const panel = await p.evaluate(() => (document.getElementById('error').hidden ? null : document.getElementById('error-message').textContent));
+    assert(panel === null, `the error panel shows after the loss: ${panel}`);
   } finally {
     await p.close();
   }

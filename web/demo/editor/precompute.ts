@@ -3,7 +3,7 @@
 import { SomiglianaError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import { DeformerPool } from '../../src/pool.ts';
-import { GPUDeformer, requestGPUDevice } from '../../src/gpu.ts';
+import { GPUDeformer, requestGPUDevice, withCpuFallback } from '../../src/gpu.ts';
 import type { DeformParams } from '../../src/index.ts';
 import type { Model } from './models.ts';
 import { ui } from './page.ts';
@@ -26,6 +26,8 @@ export class Precompute {
   private pools = new Map<Method, DeformerPool>();
   /** Each pool's coordinates on the GPU (somigliana/gpu), when WebGPU has an adapter. */
   private gpus = new Map<Method, GPUDeformer>();
+  /** What deforms each GPU'd method: its GPU deformer, then its pool once the device is lost. */
+  private onGpu = new Map<Method, { deform(cage: ArrayLike<number>, params: DeformParams): Promise<Float32Array> }>();
   private device: Promise<{ device: GPUDevice; adapterName: string } | string> | null = null;
   /** Where the deformations run, for the status line: "GPU (adapter)" or "CPU, N workers: reason". */
   backend = '';
@@ -57,13 +59,14 @@ export class Precompute {
     this.pools.clear();
     for (const g of this.gpus.values()) g.dispose();
     this.gpus.clear();
+    this.onGpu.clear();
     this.times.clear();
     this.jobs.clear();
   }
 
   /** What deforms for `method`: its GPU deformer when there is one, else its pool. */
   deformer(method: Method, pool: DeformerPool): { deform(cage: ArrayLike<number>, params: DeformParams): Promise<Float32Array> } {
-    return this.gpus.get(method) ?? pool;
+    return this.onGpu.get(method) ?? pool;
   }
 
   /** Uploads a finished pool's coordinates to the GPU where WebGPU has an adapter (one device
@@ -78,6 +81,15 @@ export class Precompute {
       const g = await GPUDeformer.fromPool(pool, model.cage, { ...dev, destroyDevice: false });
       if (gen !== this.generation || this.pools.get(method) !== pool) return g.dispose();
       this.gpus.set(method, g);
+      // A lost device: the pool deforms (the frame in flight too), the status line says why,
+      // and the next model asks for a new device.
+      const lost = (why: string): void => {
+        if (this.gpus.get(method) !== g) return;
+        cpu(`GPU device lost (${why})`);
+        this.device = null;
+        this.changed();
+      };
+      this.onGpu.set(method, withCpuFallback(g, pool, lost));
       this.backend = `GPU (${g.adapterName})`;
     } catch (e) {
       cpu((e as Error).message);
