@@ -124,9 +124,9 @@ export function updateHud(ed: Editor, fps: number): void {
   const m = ed.model;
   if (!m) return;
   const pc = ed.precompute;
-  const views = [`${METHOD_NAMES[ed.method]}: deform ${ms(ed.deformMs)}`];
-  if (ed.compare) views.push(`${METHOD_NAMES[ed.compare]}: deform ${ms(ed.deformMsB)}`);
-  const drawing = fps > 0 ? `render ${ed.renderMs.toFixed(1)} ms · ${fps} fps` : `render ${ed.renderMs.toFixed(1)} ms · idle`;
+  const views = [`${METHOD_NAMES[ed.method]}: deform ${ms(ed.frames.deformMs)}`];
+  if (ed.compare) views.push(`${METHOD_NAMES[ed.compare]}: deform ${ms(ed.frames.deformMsB)}`);
+  const drawing = fps > 0 ? `render ${ed.frames.renderMs.toFixed(1)} ms · ${fps} fps` : `render ${ed.frames.renderMs.toFixed(1)} ms · idle`;
   const cage = ed.edit.active ? `${ed.cagePos.length / 3} vertices (editing)` : `${m.rest.length / 3} vertices`;
   let coords: string;
   const run = pc.current;

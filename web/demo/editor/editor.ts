@@ -1,14 +1,16 @@
 // The editor's state and its flow: the model, the cage pose and its undo history, the selection,
-// the deformers in use, and the frame loop that deforms at most once per frame and redraws.
-// The concerns around it live in their own modules: picking.ts (handles), gizmo.ts, panel.ts,
-// files.ts (import/export), precompute.ts (the worker pools), display.ts (camera, labels, HUD),
-// keys.ts (shortcuts), undo.ts (the undo steps), tools.ts (soft selection, mirror, pivots, numeric
-// entry, hide and x-ray, influence.ts, lasso.ts), layout.ts (the views beside the panel, the dock).
+// the deformers in use. The concerns around it live in their own modules: frameloop.ts (the
+// frame loop that deforms at most once per frame and redraws), picking.ts (handles), gizmo.ts,
+// panel.ts, files.ts (import/export), precompute.ts (the worker pools), display.ts (camera,
+// labels, HUD), keys.ts (shortcuts), undo.ts (the undo steps), tools.ts (soft selection, mirror,
+// pivots, numeric entry, hide and x-ray, influence.ts, lasso.ts), layout.ts (the views beside
+// the panel, the dock).
 import { PerspectiveCamera, Vector3 } from 'three';
 import { DEFAULT_PARAMS, SomiglianaError } from '../../src/index.ts';
 import type { Method } from '../../src/index.ts';
 import { View } from './view.ts';
-import { fitCamera, frameCamera, keepInView, updateHud, updateLabels } from './display.ts';
+import { fitCamera, frameCamera, keepInView, updateLabels } from './display.ts';
+import { FrameLoop } from './frameloop.ts';
 import { bindImport } from './files.ts';
 import { bindKeys } from './keys.ts';
 import { Gizmo } from './gizmo.ts';
@@ -61,16 +63,10 @@ export class Editor {
   compare: Method | null = null;
 
   needsRender = true;
-  /** The last deformation's time in view A and in view B (null: none yet, or one view); the last frame's draw time. */
-  deformMs: number | null = null;
-  deformMsB: number | null = null;
-  renderMs = 0;
+  /** The deformation and redraw of each frame, with their times (frameloop.ts). */
+  readonly frames = new FrameLoop(this);
   /** The file task in progress (see `track`). */
   private task: Promise<unknown> = Promise.resolve();
-  private dirty = false;
-  private inFlight = false;
-  private frameTimes: number[] = [];
-  private hudAt = 0;
   private saveTimer = 0;
 
   constructor() {
@@ -86,7 +82,7 @@ export class Editor {
     this.viewA.controls.addEventListener('end', () => this.scheduleSave());
     bindKeys(this);
     bindImport(this);
-    this.loop();
+    this.frames.start();
   }
 
   // --- state ---------------------------------------------------------------------------------
@@ -149,7 +145,7 @@ export class Editor {
     this.precompute.reset();
     this.model?.cage.dispose();
     this.model = model;
-    this.deformMs = this.deformMsB = null;
+    this.frames.resetTimes();
     this.cagePos = state ? applyDelta(model.rest, state.cage) : Float64Array.from(model.rest);
     this.history.reset();
     this.setSelection([]);
@@ -235,70 +231,10 @@ export class Editor {
     await this.calm();
   }
 
-  // --- deformation and the frame loop --------------------------------------------------------
+  // --- deformation and the frame loop (frameloop.ts) ----------------------------------------
 
   requestDeform(): void {
-    this.dirty = true;
-  }
-
-  /** At most one deformation in flight, started from the animation frame loop. */
-  private runDeform(): void {
-    if (this.edit.active) {
-      this.dirty = false; // the mesh stays at rest while the rest cage is edited
-      return;
-    }
-    const a = this.precompute.get(this.method);
-    if (!a || !this.viewA.target) return;
-    const b = this.compare ? this.precompute.get(this.compare) : undefined;
-    this.dirty = false;
-    this.inFlight = true;
-    const gen = this.precompute.generation;
-    const cage = Float64Array.from(this.cagePos);
-    const params = { ...this.params };
-    const t0 = performance.now();
-    // Each view's own deformation time (the two pools run at once).
-    const timed = (p: Promise<Float32Array>): Promise<{ pos: Float32Array; ms: number }> => p.then((pos) => ({ pos, ms: performance.now() - t0 }));
-    Promise.all([timed(this.precompute.deformer(this.method, a).deform(cage, params)), b && this.viewB && this.compare ? timed(this.precompute.deformer(this.compare, b).deform(cage, params)) : Promise.resolve(null)])
-      .then(([ra, rb]) => {
-        if (gen !== this.precompute.generation) return;
-        this.viewA.target?.apply(ra.pos);
-        if (rb && this.viewB?.target) this.viewB.target.apply(rb.pos);
-        this.deformMs = ra.ms;
-        this.deformMsB = rb?.ms ?? null;
-        this.needsRender = true;
-      })
-      .catch((e) => {
-        if (gen === this.precompute.generation) showError(e);
-      })
-      .finally(() => {
-        this.inFlight = false;
-      });
-  }
-
-  private loop(): void {
-    const tick = (now: number): void => {
-      requestAnimationFrame(tick);
-      if (this.dirty && !this.inFlight) this.runDeform();
-      const resized = this.viewA.resize() || (this.viewB?.resize() ?? false);
-      const draw = this.needsRender || resized;
-      if (draw) {
-        this.needsRender = false;
-        this.frameCamera();
-        this.tools.beforeRender();
-        const r0 = performance.now();
-        this.viewA.render();
-        if (this.compare && this.viewB) this.viewB.render();
-        this.renderMs = performance.now() - r0;
-        this.frameTimes.push(now);
-      }
-      // Also when nothing is drawn: the status line turns idle and follows the precompute.
-      if (draw || now - this.hudAt > 500) {
-        while (this.frameTimes.length && this.frameTimes[0] < now - 1000) this.frameTimes.shift();
-        updateHud(this, this.frameTimes.length);
-        this.hudAt = now;
-      }
-    };
-    requestAnimationFrame(tick);
+    this.frames.request();
   }
 
   frameCamera(): void {
@@ -318,16 +254,7 @@ export class Editor {
 
   /** Resolves once no precompute or deformation is pending and the result is on screen. */
   calm(): Promise<void> {
-    return new Promise((resolve) => {
-      let calm = 0;
-      const check = (): void => {
-        const busy = this.precompute.busy || this.dirty || this.inFlight || this.needsRender;
-        calm = busy ? 0 : calm + 1;
-        if (calm >= 2) resolve();
-        else requestAnimationFrame(check);
-      };
-      requestAnimationFrame(check);
-    });
+    return this.frames.calm();
   }
 
   // --- cage editing, undo and selection ------------------------------------------------------
