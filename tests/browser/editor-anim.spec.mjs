@@ -1,31 +1,27 @@
 // The editor's pose library and timeline (web/demo/editor/poselib.ts, timeline.ts) on the
 // sample bar: poses saved, applied (one undo step), renamed and deleted from the panel; keys set
-// and dragged in time; at a scrubbed time the cage is the library's CageAnimation and the mesh
-// is the library's deformation of it (Node, same precision) for each interpolation; play and
-// pause; the three interpolations side by side; the library file round trip; the GLB export
-// (Khronos validator, one morph target per frame), the OBJ sequence (tar) and a cancelled export;
-// the autosave and the share link keep the library. One serial story on one page.
+// by the field and by a double-click on the lane, dragged in time; at a scrubbed time the cage is
+// the library's CageAnimation and the mesh the library's deformation of it (Node, same
+// precision) for each interpolation; play and pause; the three interpolations side by side; the
+// library file round trip; the GLB export (Khronos validator; played by three's GLTFLoader it is
+// the library's deformation), the OBJ sequence (tar), a cancelled export, and no long task on
+// the page's main thread while an export runs; the autosave and the share link keep the
+// library. One serial story on one page.
 import { test } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import validator from 'gltf-validator';
+import { playGlb } from '../glb.ts';
+import { maxDiff, objVertices, untar, watchMainThread } from './anim-files.mjs';
 import { assert, baseUrl, root, shots, watchErrors } from './kit.mjs';
 
 test.describe.configure({ mode: 'serial' });
 
 const VIEWPORT = { width: 1200, height: 800 };
+/** The longest main-thread task allowed while an export runs (the long-task API reports tasks over 50 ms). */
+const LONG_TASK_MS = 50;
 const models = join(root, 'public', 'models');
-const objVertices = (text) =>
-  text
-    .split('\n')
-    .filter((l) => /^v\s/.test(l))
-    .flatMap((l) => l.trim().split(/\s+/).slice(1, 4).map(Number));
-const maxDiff = (a, b) => {
-  let m = a.length === b.length ? 0 : Infinity;
-  for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]));
-  return m;
-};
 
 let lib;
 let restMesh;
@@ -83,6 +79,18 @@ function expected(keys, interpolation, time) {
   } finally {
     d.dispose();
     c.dispose();
+  }
+}
+
+/** The GLB played by three's GLTFLoader (tests/glb.ts) at its first, middle and last frame equals the library's deformation at that time. */
+async function checkPlayed(bytes, keys, interpolation, fps) {
+  const played = await playGlb(new Uint8Array(bytes));
+  const times = lib.frameTimes(keys[0].time, keys[keys.length - 1].time, fps);
+  assert(played.morphTargets === times.length && played.times.length === times.length, `${played.morphTargets} morph targets for ${times.length} frames`);
+  for (const k of [0, Math.floor(times.length / 2), times.length - 1]) {
+    assert(Math.abs(played.times[k] - times[k]) < 1e-6, `frame ${k} plays at ${played.times[k]} s, not ${times[k]} s`);
+    const diff = maxDiff(played.frame(k), expected(keys, interpolation, times[k]).mesh);
+    assert(diff <= 1e-5 * diameter, `frame ${k} of the GLB as GLTFLoader plays it differs from the library's deformation by ${diff} (diameter ${diameter})`);
   }
 }
 
@@ -241,17 +249,11 @@ test('editor: the GLB export is valid and has one morph target per frame', async
   const json = JSON.parse(file.bytes.subarray(20, 20 + file.bytes.readUInt32LE(12)).toString('utf8'));
   assert(json.meshes[0].primitives[0].targets.length === frames, `${json.meshes[0].primitives[0].targets.length} morph targets for ${frames} frames`);
   assert(json.animations[0].samplers[0].interpolation === 'LINEAR', 'the weights sampler is not LINEAR');
+  await checkPlayed(file.bytes, keys, await hook(() => window.__anim.interpolation), 30);
 
   // The OBJ sequence: a tar of frame_0000.obj …, frame k the library's deformation at k / 30.
   const tarFile = await download('export frames (OBJ sequence, tar)');
-  const entries = [];
-  for (let at = 0; at + 512 <= tarFile.bytes.length; ) {
-    const name = tarFile.bytes.subarray(at, at + 100).toString('utf8').replace(/\0.*$/s, '');
-    if (!name) break;
-    const size = parseInt(tarFile.bytes.subarray(at + 124, at + 136).toString('utf8'), 8);
-    entries.push({ name, text: tarFile.bytes.subarray(at + 512, at + 512 + size).toString('utf8') });
-    at += 512 + Math.ceil(size / 512) * 512;
-  }
+  const entries = untar(tarFile.bytes);
   assert(entries.length === frames && entries[0].name === 'frame_0000.obj' && entries[frames - 1].name === `frame_${String(frames - 1).padStart(4, '0')}.obj`, `the tar holds ${entries.length} files (${entries[0]?.name} …) for ${frames} frames`);
   const k = Math.floor(frames / 2);
   const want = expected(keys, await hook(() => window.__anim.interpolation), lib.frameTimes(keys[0].time, keys[keys.length - 1].time, 30)[k]);
@@ -272,10 +274,50 @@ test('editor: cancelling the export stops it with no download', async () => {
     await settle();
     assert(downloads === 0, 'a cancelled export still downloaded a file');
     assert(await page.locator('#progress').isHidden(), 'the progress panel stays after the cancel');
+    assert((await hook(() => window.__anim.exporting)) === false, 'the editor still counts an export running after the cancel');
+    await page.waitForTimeout(500); // a late frame of the cancelled export would download now
+    assert(downloads === 0, 'a cancelled export downloaded a file after the cancel');
   } finally {
     page.off('download', count);
   }
   await noErrors('cancel');
+});
+
+/** Runs the export behind `label` and measures the page's main thread meanwhile: the long tasks (the long-task API) and the animation frames. */
+async function watchedExport(label) {
+  await page.evaluate(watchMainThread);
+  const [t0, frames0] = await hook(() => [performance.now(), window.__frames]);
+  const file = await download(label);
+  const [t1, frames1, tasks] = await hook(() => [performance.now(), window.__frames, window.__longTasks]);
+  const during = tasks.filter((t) => t.start + t.duration > t0 && t.start < t1);
+  const longest = Math.max(0, ...during.map((t) => t.duration));
+  console.log(`${label}: ${((t1 - t0) / 1000).toFixed(1)} s, ${frames1 - frames0} animation frames, ${during.length} long tasks, the longest ${longest.toFixed(0)} ms`);
+  assert(longest <= LONG_TASK_MS, `${label}: a main-thread task of ${longest.toFixed(0)} ms ran during the export (${during.length} over 50 ms)`);
+  return file;
+}
+
+test('editor: an export leaves the main thread free while it runs, and runs again after a cancel', async () => {
+  // 120 frames a second over the keys' 2.5 s: 301 morph targets of the bar's 8010 vertices (29 MB),
+  // enough that writing the GLB on the main thread is a long task (the commit that moved it says how long).
+  await field('frames a second').fill('120');
+  await field('frames a second').press('Enter');
+  assert((await hook(() => window.__anim.fps)) === 120, 'the frame rate field did not set 120');
+  const glb = await watchedExport('export animation (GLB)');
+  const keys = await hook(() => window.__anim.keys());
+  const interpolation = await hook(() => window.__anim.interpolation);
+  await checkPlayed(glb.bytes, keys, interpolation, 120);
+  // 76 OBJ files of 0.6 MB at 30 frames a second: their text written on the main thread is a long task too.
+  await field('frames a second').fill('30');
+  await field('frames a second').press('Enter');
+  const tarFile = await watchedExport('export frames (OBJ sequence, tar)');
+  const entries = untar(tarFile.bytes);
+  const times = lib.frameTimes(keys[0].time, keys[keys.length - 1].time, 30);
+  assert(entries.length === times.length, `the tar holds ${entries.length} files for ${times.length} frames`);
+  const k = times.length - 2;
+  const diff = maxDiff(objVertices(entries[k].text), expected(keys, interpolation, times[k]).mesh);
+  assert(diff <= 1e-5 * diameter, `frame ${k} of the OBJ sequence differs from the library's by ${diff}`);
+  assert((await hook(() => window.__anim.exporting)) === false, 'the editor counts an export running after it finished');
+  await noErrors('export off the main thread');
 });
 
 test('editor: the autosave and the share link keep the library', async () => {
@@ -297,6 +339,63 @@ test('editor: the autosave and the share link keep the library', async () => {
     await other.close();
   }
   await noErrors('reload');
+});
+
+test('editor: a double-click on the lane keys the chosen pose at that frame; like the field, keying is no undo step', async () => {
+  const fps = await hook(() => window.__anim.fps);
+  /** Applies 'bend' (one undo step), keys `pose` with `place`, undoes once: the cage before the apply comes back and the key stays. */
+  const keyThenUndo = async (pose, place) => {
+    await field('pose').selectOption('start');
+    await button('apply pose').click();
+    await settle();
+    const before = await hook(() => window.__editor.cage());
+    await field('pose').selectOption('bend');
+    await button('apply pose').click();
+    await settle();
+    await field('pose').selectOption(pose);
+    const time = await place();
+    const keyed = (await hook(() => window.__anim.keys())).find((k) => Math.abs(k.time - time) < 1e-9);
+    assert(keyed?.pose === pose, `no key of '${pose}' at ${time} s: ${JSON.stringify((await hook(() => window.__anim.keys())).map((k) => [k.time, k.pose]))}`);
+    await button('undo (Ctrl+Z)').click();
+    await settle();
+    assert(maxDiff(await hook(() => window.__editor.cage()), before) < 1e-12, `after keying '${pose}' one undo did not bring back the cage before the apply`);
+    const kept = (await hook(() => window.__anim.keys())).some((k) => Math.abs(k.time - time) < 1e-9 && k.pose === pose);
+    assert(kept, `the undo after keying '${pose}' removed the key`);
+  };
+  // The field.
+  const keys0 = await hook(() => window.__anim.keys());
+  const fieldTime = Math.round((keys0[keys0.length - 1].time + 0.3) * fps) / fps;
+  await keyThenUndo('bulge', async () => {
+    await field('key time (s)').fill(String(fieldTime));
+    await field('key time (s)').press('Enter');
+    await button('key pose at key time').click();
+    return fieldTime;
+  });
+  // The lane: the markers' centres give the lane's seconds per pixel; the middle of the widest
+  // gap between keys, 0.3 frames off the grid, is snapped to the frame.
+  const keys = await hook(() => window.__anim.keys());
+  const markers = page.locator('.timeline-key');
+  assert((await markers.count()) === keys.length, `${await markers.count()} markers for ${keys.length} keys`);
+  const centre = async (i) => {
+    const b = await markers.nth(i).boundingBox();
+    return { x: b.x + b.width / 2, y: b.y + b.height / 2 };
+  };
+  const first = await centre(0);
+  const last = await centre(keys.length - 1);
+  const perSecond = (last.x - first.x) / (keys[keys.length - 1].time - keys[0].time);
+  let gap = 0;
+  for (let i = 1; i < keys.length; i++) if (keys[i].time - keys[i - 1].time > keys[gap + 1].time - keys[gap].time) gap = i - 1;
+  const frame = Math.round(((keys[gap].time + keys[gap + 1].time) / 2) * fps);
+  const laneTime = frame / fps;
+  await keyThenUndo('twist 2', async () => {
+    await page.mouse.dblclick(first.x + (laneTime + 0.3 / fps - keys[0].time) * perSecond, first.y);
+    return laneTime;
+  });
+  const placed = (await hook(() => window.__anim.keys())).find((k) => k.pose === 'twist 2' && Math.abs(k.time - laneTime) < 1e-9);
+  assert(placed && Math.abs(placed.time * fps - frame) < 1e-9, `the lane's key is at ${placed?.time} s, not frame ${frame} (${laneTime} s)`);
+  // A scrubbed time between the new keys shows the library's result for the new keys.
+  await scrubAndCheck(Math.round((laneTime + 0.1) * fps) / fps, await hook(() => window.__anim.interpolation));
+  await noErrors('lane key');
 });
 
 test('editor: the 120° turn demo shows the three side by side; similarity keeps the size, linear shrinks it', async () => {

@@ -1,13 +1,11 @@
-// The timeline's exports and its built-in demonstration: every frame baked by the editor's
-// worker pool (the page only interpolates the cages and assembles the file) into a GLB or a tar
-// of OBJ files, with progress and cancel; and a 120° turn that shows what similarity-aware
-// interpolation is for.
-import { frameTimes, writeGlb, writeObj } from '../../src/index.ts';
+// The timeline's exports and its built-in demonstration: every frame sampled and the file (a GLB
+// or a tar of OBJ files) written by the export's worker (animexport.worker.ts), each frame
+// deformed by the editor's worker pool, with progress and cancel; and a 120° turn that shows what
+// similarity-aware interpolation is for.
+import { SomiglianaError } from '../../src/index.ts';
 import { download } from '../common/page.ts';
-import { writeMeshObj } from './io.ts';
-import { toUp } from './models.ts';
+import type { ExportReply, ExportRequest, ExportStart } from './animexport.worker.ts';
 import { notice, ui } from './page.ts';
-import { tar } from './tarfile.ts';
 import type { Animation } from './timeline.ts';
 
 /** A built-in demonstration: the rest pose and the rest cage turned 120° about the vertical axis, 2 s apart, side by side. */
@@ -40,15 +38,24 @@ export function turnDemo(tl: Animation): void {
   notice('At 1 s the cage is halfway through a 120° turn: linear interpolation shrinks it, similarity keeps its size.', 8000);
 }
 
+/** An error that crossed the worker boundary, typed again (its code kept). */
+function revive(e: { name: string; code?: string; message: string }): Error {
+  const err = e.code ? new SomiglianaError(e.code, e.message) : new Error(e.message);
+  err.name = e.name;
+  return err;
+}
+
 /**
- * Bakes every frame (k / fps over the keys' span) with the editor's deformer pool (its workers
- * deform; the page only interpolates the cages and assembles the file), with progress and cancel.
+ * Bakes every frame (k / fps over the keys' span) and downloads the file, with progress and
+ * cancel. The export's worker (animexport.worker.ts) samples the cages and writes the file; each
+ * frame's cage is deformed by the editor's deformer pool, already off the main thread, which
+ * this page only relays to (a cage and a mesh's positions a frame, both transferred). Cancelling
+ * terminates the export's worker. Resolves with the file, or null when cancelled or not started.
  */
-export async function bakeAnimation(tl: Animation, kind: 'glb' | 'obj'): Promise<Uint8Array | null> {
+export async function bakeAnimation(tl: Animation, kind: 'glb' | 'obj'): Promise<Blob | null> {
   const m = tl.model;
   const lib = tl.library;
-  const anim = tl.anim;
-  if (!m || !lib || !anim) return null;
+  if (!m || !lib || !tl.anim) return null;
   if (lib.keys.length < 1) {
     notice('Key a pose first (Poses & animation → Timeline).', 4000);
     return null;
@@ -58,37 +65,58 @@ export async function bakeAnimation(tl: Animation, kind: 'glb' | 'obj'): Promise
     notice('The deformer is still being computed; export when it is ready.', 4000);
     return null;
   }
+  if (tl.exporting) {
+    notice('An export is running: cancel it or wait for it to finish.', 3000);
+    return null;
+  }
   tl.pause();
-  const [a, b] = lib.span;
-  const times = frameTimes(a, b, lib.fps);
+  const name = m.title.replace(/\.[a-z0-9]+$/i, '');
+  const job: ExportStart = {
+    type: 'start',
+    kind,
+    rest: lib.rest,
+    keys: lib.keys.map((k) => ({ time: k.time, positions: lib.get(k.pose)!.cage })),
+    interpolation: lib.interpolation,
+    fps: lib.fps,
+    mesh: { positions: m.mesh.positions, faces: m.mesh.faces, obj: m.mesh.obj ? { positions: m.mesh.obj.positions, text: m.mesh.obj.text } : null },
+    up: m.up,
+    name,
+    title: m.title,
+  };
   const abort = new AbortController();
   tl.exporting = abort;
   const params = { ...tl.ed.params };
   ui.progress.hidden = false;
-  const frames: Float64Array[] = [];
+  ui.progressBar.value = 0;
+  ui.progressText.textContent = 'exporting the animation: starting';
+  const worker = new Worker(new URL('./animexport.worker.ts', import.meta.url), { type: 'module' });
   try {
-    for (let k = 0; k < times.length; k++) {
-      if (abort.signal.aborted) {
+    return await new Promise<Blob | null>((resolve, reject) => {
+      abort.signal.addEventListener('abort', () => {
+        worker.terminate();
         notice('Export cancelled.', 3000);
-        return null;
-      }
-      ui.progressBar.value = k / times.length;
-      ui.progressText.textContent = `exporting the animation: frame ${k + 1} / ${times.length}`;
-      const pos = await pool.deform(anim.at(times[k]), params);
-      frames.push(toUp(pos, m.up));
-    }
-    if (abort.signal.aborted) return null;
-    const name = m.title.replace(/\.[a-z0-9]+$/i, '');
-    let file: Uint8Array;
-    if (kind === 'glb') {
-      file = writeGlb({ positions: toUp(m.mesh.positions, m.up), triangles: m.mesh.faces, frames, times, name });
-      download(`${name}-animation.glb`, new Blob([file as BlobPart], { type: 'model/gltf-binary' }));
-    } else {
-      file = tar(frames.map((p, k) => ({ name: `frame_${String(k).padStart(4, '0')}.obj`, text: writeMeshObj(m.mesh, p, (d, q) => writeObj(d, q), m.title) })));
-      download(`${name}-frames.tar`, new Blob([file as BlobPart], { type: 'application/x-tar' }));
-    }
-    return file;
+        resolve(null);
+      });
+      worker.addEventListener('error', (ev) => reject(new Error(`the export's worker failed: ${ev.message || 'it could not be started'}`)));
+      worker.addEventListener('message', (ev: MessageEvent<ExportReply>) => {
+        if (abort.signal.aborted) return;
+        const r = ev.data;
+        if (r.type === 'cage') {
+          pool.deform(r.cage, params).then((positions) => {
+            if (!abort.signal.aborted) worker.postMessage({ type: 'frame', k: r.k, positions } satisfies ExportRequest, [positions.buffer]);
+          }, reject);
+        } else if (r.type === 'progress') {
+          ui.progressBar.value = r.phase === 'file' ? 1 : r.done / r.total;
+          ui.progressText.textContent = r.phase === 'file' ? `exporting the animation: writing the ${kind === 'glb' ? 'GLB' : 'tar'} file` : `exporting the animation: frame ${r.done} / ${r.total}`;
+        } else if (r.type === 'done') {
+          download(`${name}-${kind === 'glb' ? 'animation.glb' : 'frames.tar'}`, r.file);
+          resolve(r.file);
+        } else reject(revive(r.error));
+      });
+      worker.postMessage(job satisfies ExportRequest);
+    });
   } finally {
+    worker.terminate();
     if (tl.exporting === abort) tl.exporting = null;
     if (!tl.ed.precompute.busy) ui.progress.hidden = true;
   }

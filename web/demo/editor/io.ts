@@ -176,16 +176,8 @@ export function meshGeometry(m: MeshArrays): BufferGeometry {
   return g;
 }
 
-/** OBJ text for a deformed mesh: the source file with moved vertices when there is one. */
-export function writeMeshObj(m: MeshArrays, positions: ArrayLike<number>, writeObjFn: (d: ObjData, p: ArrayLike<number>) => string, title: string): string {
-  if (m.obj) return writeObjFn(m.obj, positions);
-  const lines = [`# ${title}, deformed with the Somigliana editor`];
-  for (let i = 0; i < positions.length; i += 3) {
-    lines.push(`v ${positions[i].toPrecision(9)} ${positions[i + 1].toPrecision(9)} ${positions[i + 2].toPrecision(9)}`);
-  }
-  for (let f = 0; f < m.faces.length; f += 3) lines.push(`f ${m.faces[f] + 1} ${m.faces[f + 1] + 1} ${m.faces[f + 2] + 1}`);
-  return `${lines.join('\n')}\n`;
-}
+// Worker-safe (no three.js): the animation export's worker writes its OBJ frames with it too.
+export { writeMeshObj } from './objtext.ts';
 
 /** Binary glTF of an object. */
 export async function writeGlb(object: Object3D): Promise<ArrayBuffer> {

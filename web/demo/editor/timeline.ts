@@ -1,12 +1,13 @@
 // The pose library and the timeline of the editor: a "Poses & animation" folder in the panel
 // (save, apply, rename, overwrite, delete, import and export poses and the whole library), a
-// timeline dock under the view (keys dragged in time, play / pause, scrub, loop at the chosen
-// frame rate, the interpolation), the three interpolations side by side, and the animation's
-// export (GLB, or an OBJ per frame in a tar file) with progress and cancel. The data and its
-// file format are poselib.ts; the cage at a time is the library's CageAnimation; the meshes are
-// deformed by the editor's worker pool (off the main thread). Around this file: its panel folder
-// (timelinepanel.ts), the pose files (posefiles.ts), the side-by-side comparison (sides.ts) and
-// the exports and the 120° demo (animexport.ts, tarfile.ts).
+// timeline dock under the view (keys placed on and dragged along the lane, play / pause, scrub),
+// loop at the chosen frame rate, the interpolation, the three interpolations side by side, and
+// the animation's export (GLB, or an OBJ per frame in a tar file) with progress and cancel. The
+// data and its file format are poselib.ts; the cage at a time is the library's CageAnimation;
+// the meshes are deformed by the editor's worker pool (off the main thread). Around this file:
+// its panel folder (timelinepanel.ts), its dock (timelinedock.ts), the pose files
+// (posefiles.ts), the side-by-side comparison (sides.ts) and the exports and the 120° demo
+// (animexport.ts; the export's worker animexport.worker.ts).
 import type { Controller, GUI } from 'lil-gui';
 import type { CageAnimation, Interpolation } from '../../src/index.ts';
 import type { Editor } from './editor.ts';
@@ -14,6 +15,7 @@ import type { Model } from './models.ts';
 import { notice, showError, ui } from './page.ts';
 import { decodeAnim, PoseLibrary, PoseLibraryError } from './poselib.ts';
 import { SideBySide } from './sides.ts';
+import { TimelineDock } from './timelinedock.ts';
 import { buildTimelinePanel } from './timelinepanel.ts';
 import { bakeAnimation, turnDemo } from './animexport.ts';
 import { importLibrary, importPose, libraryJson } from './posefiles.ts';
@@ -25,6 +27,8 @@ const STORE = 'somigliana.editor.poses.';
 export interface AnimationHooks {
   readonly time: number;
   readonly playing: boolean;
+  /** An export is running (its worker alive). */
+  readonly exporting: boolean;
   readonly interpolation: Interpolation;
   readonly fps: number;
   poses(): string[];
@@ -55,38 +59,17 @@ export class Animation {
   private readonly sideBySide: SideBySide;
   readonly choice = { name: 'pose', pose: '', keyTime: 0, interpolation: 'similarity' as Interpolation, fps: 30, loop: true, compare: false };
   readonly controllers: Record<string, Controller> = {};
-  private readonly dock: HTMLDivElement;
-  private readonly track: HTMLDivElement;
-  private readonly scrub: HTMLInputElement;
-  private readonly playButton: HTMLButtonElement;
-  private readonly clock: HTMLSpanElement;
-  private readonly legend: HTMLSpanElement;
+  private readonly dock: TimelineDock;
   readonly poseInput: HTMLInputElement;
   readonly libraryInput: HTMLInputElement;
 
   constructor(readonly ed: Editor, gui: GUI) {
     this.sideBySide = new SideBySide(ed);
-    this.dock = document.createElement('div');
-    this.dock.id = 'timeline';
-    this.dock.className = 'panel';
-    this.dock.innerHTML = `<button id="timeline-play" type="button" aria-label="play">▶</button>
-      <div id="timeline-lane"><div id="timeline-keys"></div><input id="timeline-scrub" type="range" min="0" max="1" step="any" value="0" aria-label="time" /></div>
-      <span id="timeline-clock">0.00 s</span><span id="timeline-legend"></span>`;
-    // In the page's dock under the notices and the status line when it has one (the layout stacks them).
-    (document.getElementById('dock') ?? document.body).append(this.dock);
-    const q = <T extends HTMLElement>(id: string): T => this.dock.querySelector(`#${id}`) as T;
-    this.playButton = q('timeline-play');
-    this.track = q('timeline-keys');
-    this.scrub = q('timeline-scrub');
-    this.clock = q('timeline-clock');
-    this.legend = q('timeline-legend');
-    this.playButton.addEventListener('click', () => (this.playing ? this.pause() : this.play()));
-    this.scrub.addEventListener('input', () => this.seek(Number(this.scrub.value)));
+    this.dock = new TimelineDock(this);
     this.poseInput = this.fileInput('poselib-pose-file', '.obj', (f) => importPose(this, f));
     this.libraryInput = this.fileInput('poselib-library-file', '.json', (f) => importLibrary(this, f));
     ui.progressCancel.addEventListener('click', () => this.exporting?.abort());
     buildTimelinePanel(this, gui);
-    this.dock.hidden = true;
     const self = this;
     window.__anim = {
       get time() {
@@ -94,6 +77,9 @@ export class Animation {
       },
       get playing() {
         return self.playing;
+      },
+      get exporting() {
+        return self.exporting !== null;
       },
       get interpolation() {
         return self.library?.interpolation ?? 'similarity';
@@ -133,6 +119,7 @@ export class Animation {
   /** A new model: its library from the state (link or autosave) when given, else the one kept for it. */
   modelChanged(model: Model, state: AnimState | null | undefined): void {
     this.pause();
+    this.exporting?.abort();
     this.setCompare(false);
     this.model = model;
     this.library = new PoseLibrary(model.rest);
@@ -184,7 +171,7 @@ export class Animation {
     this.controllers.pose = this.controllers.pose.options(names.length ? names : ['']).name('pose');
     Object.assign(this.choice, { interpolation: lib.interpolation, fps: lib.fps, loop: lib.loop });
     for (const k of ['interpolation', 'fps', 'loop']) this.controllers[k].updateDisplay();
-    this.drawDock();
+    this.dock.draw();
     if (persist) this.save();
   }
 
@@ -230,12 +217,12 @@ export class Animation {
     notice(`Pose '${name}' deleted${keys ? ` with its ${keys} key${keys > 1 ? 's' : ''}` : ''}.`, 3000);
   }
 
-  /** The pose as a deformed cage OBJ (the file's frame): loads as a pose here and as --deformed-cage in the CLI. */
   // --- the timeline ---------------------------------------------------------------------------
 
-  keyPose(name: string, time: number): void {
+  /** Keys a pose at `time` (the field's time to the microsecond; a lane's, already a frame time, as it is). */
+  keyPose(name: string, time: number, frameTime = false): void {
     this.need(name);
-    this.library!.addKey(Math.round(time * 1e6) / 1e6, name);
+    this.library!.addKey(frameTime ? time : Math.round(time * 1e6) / 1e6, name);
     this.changed();
   }
 
@@ -277,7 +264,7 @@ export class Animation {
     this.time = this.snap(t);
     this.ed.setCage(this.anim.at(this.time), false);
     this.updateSides();
-    this.drawClock();
+    this.dock.drawClock(this.time);
   }
 
   play(): void {
@@ -285,8 +272,7 @@ export class Animation {
     if (!lib || lib.keys.length < 2) return notice('Key at least two poses to play (Poses & animation → Timeline).', 4000);
     if (this.time >= lib.span[1]) this.time = lib.span[0];
     this.playing = true;
-    this.playButton.textContent = '❚❚';
-    this.playButton.setAttribute('aria-label', 'pause');
+    this.dock.showPlaying(true);
     this.last = performance.now();
     const tick = (now: number): void => {
       if (!this.playing || !this.library) return;
@@ -305,7 +291,7 @@ export class Animation {
       if (!this.anim) return this.pause();
       this.ed.setCage(this.anim.at(shown), false);
       this.updateSides();
-      this.drawClock(shown);
+      this.dock.drawClock(shown);
       requestAnimationFrame(tick);
     };
     requestAnimationFrame(tick);
@@ -315,66 +301,8 @@ export class Animation {
     if (!this.playing) return;
     this.playing = false;
     this.time = this.library ? this.snap(this.time) : 0;
-    this.playButton.textContent = '▶';
-    this.playButton.setAttribute('aria-label', 'play');
-    this.drawClock();
-  }
-
-  private drawClock(shown = this.time): void {
-    const [a, b] = this.library?.span ?? [0, 0];
-    this.scrub.min = String(a);
-    this.scrub.max = String(Math.max(b, a + 1e-6));
-    this.scrub.step = String(1 / (this.library?.fps ?? 30));
-    this.scrub.value = String(shown);
-    this.clock.textContent = `${shown.toFixed(2)} s / ${b.toFixed(2)} s`;
-  }
-
-  /** The key markers, draggable in time along the lane. */
-  private drawDock(): void {
-    const lib = this.library;
-    this.dock.hidden = !lib || (lib.poses.length === 0 && lib.keys.length === 0);
-    this.track.replaceChildren();
-    if (!lib) return;
-    const [a, b] = lib.span;
-    // The lane shows at least 1 s, and a little past the last key so that it can be dragged later.
-    const end = Math.max(a + 1, b * 1.25);
-    this.keyScale = end;
-    lib.keys.forEach((k, i) => {
-      const m = document.createElement('button');
-      m.type = 'button';
-      m.className = 'timeline-key';
-      m.style.left = `${(k.time / end) * 100}%`;
-      m.title = `${k.pose} at ${k.time.toFixed(2)} s (drag to move)`;
-      m.textContent = k.pose;
-      m.addEventListener('pointerdown', (ev) => this.dragKey(ev, i, m));
-      this.track.append(m);
-    });
-    // The scrubber covers the keys' span within the lane.
-    this.scrub.style.marginLeft = `${(a / end) * 100}%`;
-    this.scrub.style.width = `${(Math.max(b - a, 1e-6) / end) * 100}%`;
-    this.drawClock();
-  }
-
-  private keyScale = 1;
-
-  private dragKey(ev: PointerEvent, i: number, m: HTMLElement): void {
-    ev.preventDefault();
-    m.setPointerCapture(ev.pointerId);
-    const rect = this.track.getBoundingClientRect();
-    const move = (e: PointerEvent): void => {
-      const t = ((e.clientX - rect.left) / rect.width) * this.keyScale;
-      const set = this.library!.moveKey(i, Math.round(t * 100) / 100);
-      m.style.left = `${(set / this.keyScale) * 100}%`;
-      m.title = `${this.library!.keys[i].pose} at ${set.toFixed(2)} s (drag to move)`;
-    };
-    const up = (): void => {
-      m.removeEventListener('pointermove', move);
-      m.removeEventListener('pointerup', up);
-      this.changed();
-      this.seek(this.time);
-    };
-    m.addEventListener('pointermove', move);
-    m.addEventListener('pointerup', up);
+    this.dock.showPlaying(false);
+    this.dock.drawClock(this.time);
   }
 
   // --- the three interpolations side by side --------------------------------------------------
@@ -388,9 +316,9 @@ export class Animation {
     this.compare = on && !!this.model && !!this.ed.viewA.mesh;
     this.choice.compare = this.compare;
     this.controllers.compare?.updateDisplay();
-    this.legend.textContent = '';
+    this.dock.legend.textContent = '';
     if (!this.compare || !this.library) return this.ed.requestDeform();
-    this.legend.textContent = this.sideBySide.show(this.model!, this.library.interpolation);
+    this.dock.legend.textContent = this.sideBySide.show(this.model!, this.library.interpolation);
     this.updateSides();
   }
 
@@ -406,8 +334,8 @@ export class Animation {
 
   // --- export ---------------------------------------------------------------------------------
 
-  /** Bakes and downloads the animation (animexport.ts). */
-  exportAnimation(kind: 'glb' | 'obj'): Promise<Uint8Array | null> {
+  /** Bakes and downloads the animation (animexport.ts, off the main thread). */
+  exportAnimation(kind: 'glb' | 'obj'): Promise<Blob | null> {
     return bakeAnimation(this, kind);
   }
 }
