@@ -540,8 +540,8 @@ export async function badIndices(name, stride) {
  * A deformer on a device of its own whose device is destroyed (which resolves `device.lost`):
  * one frame before, one in flight when the device goes, and one after; `lost` and
  * `lostReason`; `dispose()` after the loss; and `createDeformer` (its device destroyed the same
- * way) moving to the CPU, its points after the loss against the CPU f64 deformer's. Unhandled
- * rejections on the page are counted.
+ * way) moving to the CPU, its points after the loss against the CPU f64 deformer's, and
+ * without `cpuFallback` rejecting. Unhandled rejections on the page are counted.
  */
 export async function deviceLoss(name, stride, seed) {
   const m = await model(name, stride);
@@ -590,8 +590,14 @@ export async function deviceLoss(name, stride, seed) {
     const fallback = maxDiff(await d.deform(p3, params), cpu.deformF64(p3, params)) / m.diameter;
     const auto = { backendBefore, backend: d.backend, reason: d.reason, gpu: d.gpu, first, during, fallback };
     d.dispose();
+    // Without the CPU fallback: the GPU's loss reaches the caller as gpu-lost.
+    const bare = await createDeformer(m.cage, m.points, { workers: 2, cpuFallback: false });
+    bare.gpu.device.destroy();
+    await bare.gpu.lost;
+    const noFallback = { backend: bare.backend, error: await caught(bare.deform(p3, params)) };
+    bare.dispose();
     await new Promise((r) => setTimeout(r, 0));
-    return { before, reasonBefore, lost, lostReason, flight, after, update, timed, live, disposed, auto: { ...auto, gpu: auto.gpu === null }, unhandled };
+    return { before, reasonBefore, lost, lostReason, flight, after, update, timed, live, disposed, auto: { ...auto, gpu: auto.gpu === null }, noFallback, unhandled };
   } finally {
     window.removeEventListener('unhandledrejection', onUnhandled);
     cpu.dispose();

@@ -184,6 +184,7 @@ test('gpu: a lost device rejects with gpu-lost and its reason; createDeformer mo
   assert(a.backendBefore === 'gpu' && a.backend === 'cpu' && a.gpu, `createDeformer: backend ${a.backendBefore}, then ${a.backend} (gpu gone: ${a.gpu})`);
   assert(/^CPU, 2 workers: GPU device lost \(.+\)$/.test(a.reason), `reason after the loss: '${a.reason}'`);
   for (const k of ['first', 'during', 'fallback']) assert(a[k] <= TOLERANCE, `createDeformer, ${k} frame: ${a[k].toExponential(2)} of the diameter`);
+  assert(r.noFallback.backend === 'gpu' && r.noFallback.error?.code === 'gpu-lost', `cpuFallback false after the loss: ${JSON.stringify(r.noFallback)}`);
   assert(r.unhandled.length === 0, `unhandled rejections: ${r.unhandled.join('; ')}`);
   assert(pageErrors().length === 0, pageErrors().join('\n'));
   const s = await inPage((lib) => lib.liveBuffers());
