@@ -3,7 +3,8 @@
 // which is a secure context): every method and mode against the CPU f64 deformer on the
 // project's models after several frames of seeded random poses, a pose change after a
 // parameter change, rows split across storage buffers, the deformed mesh's normals, the CPU
-// fallback without navigator.gpu, and no buffer left behind by 50 create/dispose cycles. The
+// fallback without navigator.gpu, a lost device (gpu-lost, and the CPU taking over in
+// createDeformer and the editor), and no buffer left behind by 50 create/dispose cycles. The
 // work runs in the page (tests/browser/gpu.page.mjs, imported through vite's /@fs/ route).
 import { test } from '@playwright/test';
 import { CHROMIUM_ARGS } from './chromium.mjs';
