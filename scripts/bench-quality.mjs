@@ -7,6 +7,13 @@
 // the area (volume) the samples cover. The project's 3D bar and its bend pose (public/models)
 // have no ideal map. Somigliana runs with both rotation modes at β = 0, 0.5 and 1 (ν 0.3, no
 // bulging), beside Green and MVC. `--json` prints one JSON object with a `cases` list.
+//
+// The 2D twist turns each cross-section in the plane, which shears the bar and shrinks its
+// area by 17 %, far from a conformal map. Its ideal images all lie inside the deformed
+// polygon (the margin is printed), so the points that leave it are the method's: the global
+// variant (β = 0) leaves 19 % outside and Green 25 % (MVC, which reproduces this map almost
+// exactly, none). The target "outside ≤ β=0" beside "no point outside" therefore asks what
+// local rotations must not do: add points outside to those of the global variant.
 import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -59,6 +66,10 @@ function runCase(c) {
     rows.push({ case: c.name, method: name, mode, beta: blend, meanDist: mean, maxDist: max, outsideFraction: outside, volumeChange: c.measure(out) / rest - 1 });
   };
   if (c.ideal) row('ideal', null, null, c.ideal);
+  // The ideal images' distance from the deformed cage's boundary (2D): were it near zero, the
+  // chords of the deformed cage could cut off ideal images and the outside fraction would
+  // measure the case rather than the method.
+  if (c.ideal && dim === 2) c.idealMargin = Math.min(...Array.from({ length: n }, (_, i) => boundaryDistance2(c.deformed, c.ideal[2 * i], c.ideal[2 * i + 1]))) / c.length;
   const deformers = {};
   for (const r of RUNS) {
     deformers[r.method] ??= lib.CageDeformer.create(cage, c.points, { method: r.method, precision: 'f64' });
@@ -69,6 +80,18 @@ function runCase(c) {
   cage.dispose();
   deformed.dispose();
   return rows;
+}
+
+/** Distance of (x, y) from the closed polygon `p` (flat). */
+function boundaryDistance2(p, x, y) {
+  let best = Infinity;
+  const m = p.length / 2;
+  for (let k = 0; k < m; k++) {
+    const [ax, ay, bx, by] = [p[2 * k], p[2 * k + 1], p[2 * ((k + 1) % m)], p[2 * ((k + 1) % m) + 1]];
+    const t = Math.max(0, Math.min(1, ((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / ((bx - ax) ** 2 + (by - ay) ** 2)));
+    best = Math.min(best, Math.hypot(x - ax - t * (bx - ax), y - ay - t * (by - ay)));
+  }
+  return best;
 }
 
 const flat = (pts) => Float64Array.from(pts.flat());
@@ -117,12 +140,15 @@ for (const c of cases) {
   const p0 = pick(c.name, 'point', 0);
   const v1 = pick(c.name, 'vertex', 1);
   targets.push({ case: c.name, target: 'point β=1: no point outside the cage', value: p1.outsideFraction, met: p1.outsideFraction === 0 });
+  // What local rotations must not add: points outside beyond those of the global variant.
+  targets.push({ case: c.name, target: 'point β=1: outside ≤ β=0 (no drift added)', value: [p1.outsideFraction, p0.outsideFraction], met: p1.outsideFraction <= p0.outsideFraction });
   if (c.ideal) targets.push({ case: c.name, target: 'point β=1: mean distance ≤ β=0', value: [p1.meanDist, p0.meanDist], met: p1.meanDist <= p0.meanDist });
   targets.push({ case: c.name, target: 'point β=1: |volume change| ≤ vertex β=1', value: [p1.volumeChange, v1.volumeChange], met: Math.abs(p1.volumeChange) <= Math.abs(v1.volumeChange) });
 }
 
 if (json) {
-  process.stdout.write(`${JSON.stringify({ cases: rows.map((r) => ({ name: r.case, method: r.method, mode: r.mode, beta: r.beta, meanDist: r.meanDist, maxDist: r.maxDist, outsideFraction: r.outsideFraction, volumeChange: r.volumeChange })), targets })}\n`);
+  const idealMargins = Object.fromEntries(cases.filter((c) => c.idealMargin !== undefined).map((c) => [c.name, c.idealMargin]));
+  process.stdout.write(`${JSON.stringify({ cases: rows.map((r) => ({ name: r.case, method: r.method, mode: r.mode, beta: r.beta, meanDist: r.meanDist, maxDist: r.maxDist, outsideFraction: r.outsideFraction, volumeChange: r.volumeChange })), targets, idealMargins })}\n`);
 } else {
   const f = (x, d = 4) => (x === null ? '—' : x.toFixed(d));
   for (const c of cases) {
@@ -131,6 +157,7 @@ if (json) {
     for (const r of rows.filter((r) => r.case === c.name)) {
       say(`${r.method.padEnd(11)} ${(r.mode ?? '').padEnd(7)} ${(r.beta === null ? '' : String(r.beta)).padEnd(5)} ${f(r.meanDist).padStart(10)} ${f(r.maxDist).padStart(10)} ${(100 * r.outsideFraction).toFixed(1).padStart(8)}% ${(100 * r.volumeChange).toFixed(2).padStart(12)}%`);
     }
+    if (c.idealMargin !== undefined) say(`every ideal image lies inside the deformed cage, the closest ${c.idealMargin.toFixed(4)} (of the length) from its boundary`);
   }
   say('\ntargets');
   for (const t of targets) say(`  ${t.met ? 'met   ' : 'missed'} ${t.case}: ${t.target} (${[t.value].flat().map((x) => x.toPrecision(3)).join(' vs ')})`);

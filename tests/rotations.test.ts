@@ -50,9 +50,13 @@ describe('rotations option', () => {
       const vertex = d.deformF64(bent, { blend: 1, rotations: 'vertex' });
       const point = d.deformF64(bent, { blend: 1, rotations: 'point' });
       // The paper's scheme pulls more than half of the lattice out of the bent cage; point
-      // rotations leave a few points next to the boundary outside.
+      // rotations leave only a few samples of the lattice's first and last columns (0.05 from
+      // the end caps, where the global variant at blend 0 leaves some too) outside.
       expect(outsideFraction(deformed, vertex)).toBeGreaterThan(0.5);
-      expect(outsideFraction(deformed, point)).toBeLessThan(0.02);
+      expect(outsideFraction(deformed, point)).toBeLessThanOrEqual(0.02);
+      const inside = deformed.inside(point);
+      const strays = [...inside.keys()].filter((i) => !inside[i]).map((i) => points[2 * i]);
+      expect(strays.every((x) => x < 0.1 || x > 3.9)).toBe(true);
       // A frame built for one mode applies that mode.
       const frame = d.frame(bent, { blend: 1, rotations: 'point' });
       expect(d.deformF64(frame)).toEqual(point);

@@ -7,8 +7,9 @@ the expected deformed points. Written from the formulas of docs/math.md alone, w
 and none of the project's code: the similarity fit by Umeyama's SVD (the engine uses Horn's
 quaternion method in 3D), rotations as matrices (the engine uses quaternions), the
 half-angle tangents of the blend taken from the unblended rotation, the vertex-coordinate
-matrices T_i and the face terms K_k n_k recombined from the row, and the double-layer
-weights normalized by their computed sum. Run: python3 reference.py (numpy only).
+matrices T_i and the face terms K_k n_k recombined from the row, the double-layer
+weights normalized by their computed sum, and the 3D tangential stretches from the
+singular values of each face's gradient (the engine: ½√(‖F‖² + 2A/A⁰)). Run: python3 reference.py (numpy only).
 """
 import math
 import os
@@ -94,8 +95,11 @@ def deform2(c):
     vn0, vn1 = vnormals(v0), vnormals(v1)
     # Cayley coordinate of each blended vertex rotation relative to R: β tan(Δ/2).
     cv = np.array([beta * math.tan(wrap(angle(vn0[i], vn1[i]) - phi) / 2) for i in range(n)])
-    # Magnitudes of the global variant (β = 0): λ = s, η from the bulging, t = R n⁰.
+    # Normal stretches of the global variant (β = 0): s with the bulging factor; tangential
+    # stretches of the pose at β: β L/L⁰ + (1 − β) s; balanced along t = R n⁰.
     lam = np.full(n, s)
+    L1 = np.array([np.linalg.norm(v1[j] - v1[i]) for i, j in edges])
+    lam_t = beta * L1 / L0 + (1 - beta) * s
     if c['bulging'] == 'none' or sigma == 0:
         eta = lam.copy()
     elif c['bulging'] == 'solid-angle':
@@ -108,7 +112,7 @@ def deform2(c):
         sw = np.array([area([v1[i], v1[j], reg[j], reg[i]]) for i, j in edges])
         eta = lam * np.exp(sigma ** 2 * sw / a_reg)
     t = (R @ n0.T).T
-    mbar = balance(magnitude(eta, lam, nu, 2), t, L0)
+    mbar = balance(magnitude(eta, lam_t, nu, 2), t, L0)
     c1 = (1 - 2 * nu) / (4 * math.pi * (1 - nu))
     c2 = 2 / (4 * math.pi * (1 - nu))
     J = np.array([[0.0, -1.0], [1.0, 0.0]])
@@ -190,6 +194,14 @@ def deform3(c):
             acc[m] += A0[k] * ck
             wsum[m] += A0[k]
     cv = acc / wsum[:, None]
+    # Tangential stretches at β: the mean of the singular values of the face's intrinsic
+    # gradient (deformed edges over the rest edges in the rest face's own 2D frame).
+    lam_t = np.zeros(len(F))
+    for k, (i, j, l) in enumerate(F):
+        fr = frame(v0[i], v0[j], v0[l])
+        rest2 = fr[:, :2].T @ np.stack([v0[j] - v0[i], v0[l] - v0[i]], 1)
+        grad = np.stack([v1[j] - v1[i], v1[l] - v1[i]], 1) @ np.linalg.inv(rest2)
+        lam_t[k] = beta * np.linalg.svd(grad, compute_uv=False).sum() / 2 + (1 - beta) * s
     lam = np.full(len(F), s)
     if c['bulging'] == 'none' or sigma == 0:
         eta = lam.copy()
@@ -210,7 +222,7 @@ def deform3(c):
     else:
         raise SystemExit(f"{c['name']}: bulging {c['bulging']} is not implemented by this reference")
     t = (R @ n0.T).T
-    mbar = balance(magnitude(eta, lam, nu, 3), t, A0)
+    mbar = balance(magnitude(eta, lam_t, nu, 3), t, A0)
     c1 = (1 - 2 * nu) / (8 * math.pi * (1 - nu))
     c2 = 3 / (8 * math.pi * (1 - nu))
     out = []

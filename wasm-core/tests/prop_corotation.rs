@@ -4,7 +4,8 @@
 //! - β = 0 is the global variant bit for bit, and the mode is continuous in β there;
 //! - half turns give finite points; collapsed poses give finite points or a typed error;
 //! - the kernel equals the defining per-point formula evaluated from the stored row
-//!   (`recombine`, `face_kn`, the pose's vertex rotations and the β = 0 magnitudes);
+//!   (`recombine`, `face_kn`, the pose's vertex rotations, its tangential stretches and the
+//!   β = 0 normal stretches, balanced here by a least-squares solve of their own);
 //! - f32 storage stays within 2e-5 of the cage size of f64 storage;
 //! - the mode matters: on a bend it differs from the paper's scheme at β > 0.
 //!
@@ -239,6 +240,39 @@ fn beta_zero_is_the_global_variant_and_the_mode_is_continuous() {
     });
 }
 
+/// The point mode's magnitudes from their definition: `m_k = 2(η̄_k + ν/(1 − 2ν)(η̄_k +
+/// (d − 1)λ_k))` (λ of the pose at β, η̄ of the pose at β = 0), then the closest `m'` in the
+/// `w`-weighted norm with `Σ w_k m'_k t_k = 0`, here by the Lagrange system solved with a
+/// dense elimination (the engine: the eigen pseudo-inverse of step 6).
+fn point_magnitudes(lambda: &[f64], eta: &[f64], dirs: &[Vec<f64>], w: &[f64], nu: f64) -> Vec<f64> {
+    let d = dirs[0].len();
+    let m: Vec<f64> = (0..lambda.len()).map(|k| 2.0 * (eta[k] + nu / (1.0 - 2.0 * nu) * (eta[k] + (d - 1) as f64 * lambda[k]))).collect();
+    // m' = m − t_k·y with G y = f, G = Σ w t tᵀ, f = Σ w m t (G is regular on these cages).
+    let mut a = vec![vec![0.0; d + 1]; d];
+    for (k, t) in dirs.iter().enumerate() {
+        for i in 0..d {
+            for j in 0..d {
+                a[i][j] += w[k] * t[i] * t[j];
+            }
+            a[i][d] += w[k] * m[k] * t[i];
+        }
+    }
+    for c in 0..d {
+        let piv = (c..d).max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs())).unwrap();
+        a.swap(c, piv);
+        for r in 0..d {
+            if r != c {
+                let f = a[r][c] / a[c][c];
+                for j in c..=d {
+                    a[r][j] -= f * a[c][j];
+                }
+            }
+        }
+    }
+    let y: Vec<f64> = (0..d).map(|i| a[i][d] / a[i][i]).collect();
+    (0..m.len()).map(|k| m[k] - (0..d).map(|i| dirs[k][i] * y[i]).sum::<f64>()).collect()
+}
+
 /// The kernel against the defining formula, evaluated per point from the stored row:
 /// `P = R cay(Σ q_i c_i / Σ q_i)`, `x̃ = P [Σ T_i Pᵀ ṽ_i + Σ m̄_k K_k n⁰_k]` (3D).
 #[test]
@@ -256,6 +290,8 @@ fn kernel_matches_the_per_point_formula_3d() {
         let global = pose3(&cage, &def, &Params { blend: 0.0, ..p });
         let (nv, nf) = (cage.len(), cage.faces.len());
         let n0 = cage.normals_of(&cage.verts);
+        let dirs: Vec<Vec<f64>> = global.direction.iter().map(|t| t.to_array().to_vec()).collect();
+        let mags = point_magnitudes(&pose.lambda, &global.eta, &dirs, &cage.areas_of(&cage.verts), nu);
         let r = pose.similarity.rotation;
         for i in 0..c.count {
             let row = c.row(i);
@@ -267,7 +303,7 @@ fn kernel_matches_the_per_point_formula_3d() {
                 y += s3::recombine(&row[9 * j..9 * j + 9], nu) * (pm.transpose() * def[j]);
             }
             for k in 0..nf {
-                y += s3::face_kn(&row[9 * nv + 4 * k..9 * nv + 4 * k + 4], n0[k], nu) * global.balanced[k];
+                y += s3::face_kn(&row[9 * nv + 4 * k..9 * nv + 4 * k + 4], n0[k], nu) * mags[k];
             }
             let want = pm * y;
             let got = DVec3::from_slice(&out[3 * i..]);
@@ -292,6 +328,8 @@ fn kernel_matches_the_per_point_formula_2d() {
         let global = pose2(&cage, &def, &Params { blend: 0.0, ..p });
         let nv = cage.len();
         let n0 = cage.normals_of(&cage.verts);
+        let dirs: Vec<Vec<f64>> = global.direction.iter().map(|t| t.to_array().to_vec()).collect();
+        let mags = point_magnitudes(&pose.lambda, &global.eta, &dirs, &cage.lengths_of(&cage.verts), nu);
         let phi = pose.similarity.angle;
         for i in 0..c.count {
             let row = c.row(i);
@@ -303,7 +341,7 @@ fn kernel_matches_the_per_point_formula_2d() {
                 y += s2::recombine(&row[4 * j..4 * j + 4], nu) * (pm.transpose() * def[j]);
             }
             for k in 0..nv {
-                y += s2::face_kn(&row[4 * nv + 3 * k..4 * nv + 3 * k + 3], n0[k], nu) * global.balanced[k];
+                y += s2::face_kn(&row[4 * nv + 3 * k..4 * nv + 3 * k + 3], n0[k], nu) * mags[k];
             }
             let want = pm * y;
             let got = DVec2::new(out[2 * i], out[2 * i + 1]);

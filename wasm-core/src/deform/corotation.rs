@@ -9,14 +9,15 @@
 //!
 //! `x̃ = P [Σ_i T_i Pᵀ (ṽ_i − c) + Σ_k m̄_k K_k n⁰_k] + c`,
 //!
-//! `m̄_k` the balanced magnitudes of the global variant (steps 4–6 at β = 0), with no
+//! `m̄_k` balanced magnitudes from the pose's tangential stretches `λ_k` (step 4 at β) and the
+//! global variant's normal stretches `η̄_k` (step 4 and bulging at β = 0), with no
 //! per-point solve (`Σ_i P T_i Pᵀ = I`). With `P = R S` and `y_i = Rᵀ(ṽ_i − c)`,
 //! `Σ_i T_i Sᵀ y_i = Σ_{a,b} S_ab Z_ab` with `Z_ab = Σ_i T_i e_b (y_i)_a`, which is linear in
 //! the stored row. So the coefficients are `d` face columns (the β = 0 face coefficients in
 //! R's frame), `d(d−1)/2` Cayley columns (3D: 3, 2D: 1) and `d³` columns `Z_ab` over the
 //! vertex numbers; per point the kernel forms `S` from the Cayley columns and combines.
 
-use super::linalg::cayley_vector;
+use super::linalg::{cayley_vector, sym_pinv};
 use super::somigliana2::Pose2;
 use super::somigliana3::Pose3;
 use super::step7::{centroid2, centroid3, DenseRows, Kernel, PoseCoefficients};
@@ -63,9 +64,52 @@ pub fn rotation_of_vector(c: DVec3) -> DMat3 {
     DMat3::from_quat(super::linalg::from_cayley_vector(c))
 }
 
+/// The point mode's magnitudes (docs/math.md#point-rotations): step 5 with the tangential
+/// stretches of `pose` (at β) and the normal stretches of `global` (at β = 0, with its
+/// bulging), balanced as in step 6 along the global variant's directions `R n⁰_k`.
+pub fn point_magnitudes2(cage: &Cage2, pose: &Pose2, global: &Pose2, nu: f64) -> Vec<f64> {
+    let rest_len = cage.lengths_of(&cage.verts);
+    let m: Vec<f64> = (0..cage.len()).map(|k| 2.0 * (global.eta[k] + nu / (1.0 - 2.0 * nu) * (global.eta[k] + pose.lambda[k]))).collect();
+    let mut g = [[0.0; 2]; 2];
+    let mut f = DVec2::ZERO;
+    for (k, &t) in global.direction.iter().enumerate() {
+        let a = rest_len[k];
+        f += t * (a * m[k]);
+        g[0][0] += a * t.x * t.x;
+        g[0][1] += a * t.x * t.y;
+        g[1][1] += a * t.y * t.y;
+    }
+    g[1][0] = g[0][1];
+    let gi = sym_pinv(g);
+    let corr = DVec2::new(gi[0][0] * f.x + gi[0][1] * f.y, gi[1][0] * f.x + gi[1][1] * f.y);
+    global.direction.iter().zip(&m).map(|(t, mk)| mk - t.dot(corr)).collect()
+}
+
+/// 3D [`point_magnitudes2`]: `m_k = 2(η̄_k + ν/(1 − 2ν)(η̄_k + 2λ_k))`, balanced.
+pub fn point_magnitudes3(cage: &Cage3, pose: &Pose3, global: &Pose3, nu: f64) -> Vec<f64> {
+    let a0 = cage.areas_of(&cage.verts);
+    let m: Vec<f64> = (0..cage.faces.len()).map(|k| 2.0 * (global.eta[k] + nu / (1.0 - 2.0 * nu) * (global.eta[k] + 2.0 * pose.lambda[k]))).collect();
+    let mut g = [[0.0; 3]; 3];
+    let mut f = DVec3::ZERO;
+    for (k, t) in global.direction.iter().enumerate() {
+        f += *t * (a0[k] * m[k]);
+        let ta = t.to_array();
+        for i in 0..3 {
+            for j in 0..3 {
+                g[i][j] += a0[k] * ta[i] * ta[j];
+            }
+        }
+    }
+    let gi = sym_pinv(g);
+    let fa = f.to_array();
+    let corr = DVec3::from_array([0, 1, 2].map(|i| gi[i][0] * fa[0] + gi[i][1] * fa[1] + gi[i][2] * fa[2]));
+    global.direction.iter().zip(&m).map(|(t, mk)| mk - t.dot(corr)).collect()
+}
+
 impl PoseCoefficients {
-    /// 2D Somigliana coefficients with point rotations (β > 0): the vertex rotations of
-    /// `pose`, the face magnitudes of `global` (the same pose at β = 0).
+    /// 2D Somigliana coefficients with point rotations (β > 0): the vertex rotations and
+    /// tangential stretches of `pose`, the normal stretches and directions of `global` (the
+    /// same pose at β = 0).
     pub fn somigliana2_point(cage: &Cage2, def: &[DVec2], pose: &Pose2, global_pose: &Pose2, nu: f64, precision: Precision) -> PoseCoefficients {
         let nv = cage.len();
         let (c1, c2) = traction_factors(2, nu);
@@ -100,8 +144,9 @@ impl PoseCoefficients {
         }
         let kappa = 1.0 / (8.0 * PI * (1.0 - nu));
         let base = vs * nv;
+        let mags = point_magnitudes2(cage, pose, global_pose, nu);
         for k in 0..nv {
-            let m = global_pose.balanced[k];
+            let m = mags[k];
             let t = global.transpose() * global_pose.direction[k];
             let l = t * (-kappa * (3.0 - 4.0 * nu) * m);
             let (gx, gy) = (DVec2::X * (kappa * m), DVec2::Y * (kappa * m));
@@ -114,8 +159,9 @@ impl PoseCoefficients {
         finish(2, f, precision, [c.x, c.y, 0.0], post)
     }
 
-    /// 3D Somigliana coefficients with point rotations (β > 0): the vertex rotations of
-    /// `pose`, the face magnitudes of `global` (the same pose at β = 0).
+    /// 3D Somigliana coefficients with point rotations (β > 0): the vertex rotations and
+    /// tangential stretches of `pose`, the normal stretches and directions of `global` (the
+    /// same pose at β = 0).
     pub fn somigliana3_point(cage: &Cage3, def: &[DVec3], pose: &Pose3, global_pose: &Pose3, nu: f64, precision: Precision) -> PoseCoefficients {
         let nv = cage.len();
         let nf = cage.faces.len();
@@ -162,8 +208,9 @@ impl PoseCoefficients {
         }
         let kappa = 1.0 / (16.0 * PI * (1.0 - nu));
         let base = vs * nv;
+        let mags = point_magnitudes3(cage, pose, global_pose, nu);
         for k in 0..nf {
-            let m = global_pose.balanced[k];
+            let m = mags[k];
             let t = gt * global_pose.direction[k];
             let a = t * (kappa * (3.0 - 4.0 * nu) * m);
             let g = [a, DVec3::X * (kappa * m), DVec3::Y * (kappa * m), DVec3::Z * (kappa * m)];
