@@ -138,14 +138,57 @@ function outsideMessage(cage, points, dim, start, end) {
   return `${count} of ${end - start} points lie outside or on the cage (first: ${first.join(', ')}${count > first.length ? ', …' : ''}); this method is defined only strictly inside the cage`;
 }
 
+/**
+ * Worker threads started before the mesh is read, so that they are ready when it is; `handlers`
+ * ({ message(worker, m), fail(error) }) are set once their chunks are given out, and a failure
+ * before that is kept in `early`.
+ */
+class Pool {
+  constructor(count, data) {
+    this.handlers = null;
+    this.early = null;
+    this.closed = false;
+    this.stopped = new Set();
+    this.workers = Array.from({ length: count }, () => {
+      const w = new Worker(new URL('./cli-worker.js', import.meta.url), { workerData: data });
+      w.on('message', (m) => this.handlers?.message(w, m));
+      w.on('error', (e) => this.fail(new Error(`a worker thread failed: ${e.message}`)));
+      w.on('exit', (code) => {
+        if (!this.closed && !this.stopped.has(w) && code !== 0) this.fail(new Error(`a worker thread stopped (exit code ${code})`));
+      });
+      return w;
+    });
+  }
+
+  fail(e) {
+    if (this.handlers) this.handlers.fail(e);
+    else this.early ??= e;
+  }
+
+  /** Stops the workers after the first `keep`. */
+  retire(keep) {
+    for (const w of this.workers.slice(keep)) {
+      this.stopped.add(w);
+      w.terminate();
+    }
+    this.workers = this.workers.slice(0, keep);
+  }
+
+  close() {
+    this.closed = true;
+    for (const w of this.workers) w.terminate();
+  }
+}
+
 /** Runs `deform`; `lib` is the library, `libUrl` its URL (for the workers). */
 export async function runDeform(o, lib, libUrl, codes) {
+  // Milliseconds since the process started, at the end of each phase (in --json).
+  const at = { started: performance.now() };
   const module = await lib.compileWasm();
   await lib.init(module);
-  const mesh = scanMesh(o.mesh, lib);
+  at.wasm = performance.now();
   const cageObj = readObj(lib, o.cage);
   const c = cageFrom(lib, cageObj, o.cage);
-  if (mesh.dim === 3 && c.dim === 2) throw new Error(`${o.mesh}: the mesh is 3D (non-zero z) but the cage ${o.cage} is 2D (all z = 0)`);
   const dim = c.dim;
   const poses = o.deformed.map((path) => {
     const d = readObj(lib, path);
@@ -155,38 +198,44 @@ export async function runDeform(o, lib, libUrl, codes) {
     if (dim === 2 && d.dim !== 2) throw new Error(`${path}: a deformed 2D cage must have z = 0 for every vertex`);
     return reorder(lib.objPositions(d, dim), c.order, dim);
   });
-  const points = lib.objPositions(mesh, dim);
-  const n = mesh.count;
-  const [start, end] = o.range ?? [0, n];
-  if (end > n) throw new Error(`--range ${start}:${end} is not within the ${n} points of ${o.mesh}`);
-  const count = end - start;
   const cage = libraryCage(lib, c, o.cage);
+  let pool = null;
   try {
     for (const w of cage.warnings) process.stderr.write(`somigliana: warning: ${o.cage}: ${w}\n`);
     const params = { nu: o.nu, blend: o.blend, bulging: o.bulging, sigma: o.sigma, rotations: o.rotations };
-
-    // Chunk size and thread count within the memory limit (coordinates held at once).
     const limit = o.memoryLimit ?? 3.5e9;
     const perPoint = cage.raw.estimateBytes(codes.METHOD_CODE[o.method], 1, o.precision === 'f64' ? 8 : 4);
     if (perPoint > limit) {
       throw new Error(`the coordinates would need about ${size(perPoint)} even one point at a time but the memory limit is ${size(limit)}; raise --memory-limit`);
     }
+    const spec = { dim, cage: { positions: c.positions, faces: c.faces }, method: o.method, precision: o.precision, params, poses };
+    // The workers start while the mesh is read (a small mesh may need fewer: the rest stop unused).
+    const most = Math.max(1, Math.min(o.threads, Math.floor(limit / perPoint)));
+    if (most > 1) pool = new Pool(most, { lib: libUrl, module, spec });
+    at.cage = performance.now();
+
+    const mesh = scanMesh(o.mesh, lib, { hash: o.range !== undefined });
+    if (mesh.dim === 3 && dim === 2) throw new Error(`${o.mesh}: the mesh is 3D (non-zero z) but the cage ${o.cage} is 2D (all z = 0)`);
+    const points = lib.objPositions(mesh, dim);
+    const n = mesh.count;
+    const [start, end] = o.range ?? [0, n];
+    if (end > n) throw new Error(`--range ${start}:${end} is not within the ${n} points of ${o.mesh}`);
+    const count = end - start;
+    at.mesh = performance.now();
+
+    // Chunk size and thread count within the memory limit (coordinates held at once).
     // By default a chunk also holds at most CHUNK_LINES output lines over all its poses.
     let chunk = o.chunk ?? Math.max(1, Math.min(CHUNK_POINTS, Math.floor(CHUNK_BYTES / perPoint), Math.floor(CHUNK_LINES / poses.length)));
-    const threads = Math.max(1, Math.min(o.threads, Math.floor(limit / perPoint), Math.ceil(count / Math.min(chunk, count))));
+    const threads = Math.max(1, Math.min(most, Math.ceil(count / Math.min(chunk, count))));
     chunk = Math.max(1, Math.min(chunk, count, Math.floor(limit / threads / perPoint)));
     const chunks = [];
     for (let a = start; a < end; a += chunk) chunks.push([a, Math.min(end, a + chunk)]);
+    const memoryLimit = limit / threads;
+    if (pool && threads === 1) {
+      pool.close();
+      pool = null;
+    }
 
-    const spec = {
-      dim,
-      cage: { positions: c.positions, faces: c.faces },
-      method: o.method,
-      precision: o.precision,
-      params,
-      poses,
-      memoryLimit: limit / threads,
-    };
     const writers = [];
     let meshWriter = null;
     const progress = new Progress(count, o.quiet ? 'off' : o.progress ? 'on' : 'auto');
@@ -212,14 +261,14 @@ export async function runDeform(o, lib, libUrl, codes) {
         writers.forEach((w, i) => {
           w.write(shardHeader({ mesh: { file: basename(o.mesh), sha256: mesh.sha256, points: n }, run, pose: { file: basename(o.deformed[i]), sha256: poseHash(poses[i]) }, range: [start, end] }));
         });
-      } else meshWriter = new MeshWriter(o.mesh, writers);
+      } else meshWriter = new MeshWriter(o.mesh, mesh.layout, writers);
       let done = 0;
       const consume = (r, [a, b]) => {
         totals.precomputeMs += r.precomputeMs;
         totals.deformMs += r.deformMs;
         totals.formatMs += r.formatMs;
         totals.pou = Math.max(totals.pou, r.pou);
-        if (meshWriter) meshWriter.feed(r.blocks);
+        if (meshWriter) meshWriter.feed(r.blocks, b - a);
         else r.blocks.forEach((blk, i) => writers[i].write(blk));
         done += b - a;
         progress.update(done);
@@ -231,12 +280,13 @@ export async function runDeform(o, lib, libUrl, codes) {
         return msg === null ? e : new Error(`CageDeformer.create: ${msg}`);
       };
       if (threads === 1) {
+        // One thread: the chunks in this thread, one after another (no worker to start or feed).
         const engine = chunkEngine(lib, spec, cage);
         try {
           for (const ch of chunks) {
             let r;
             try {
-              r = engine.run(points.subarray(ch[0] * dim, ch[1] * dim));
+              r = engine.run(points.subarray(ch[0] * dim, ch[1] * dim), memoryLimit);
             } catch (e) {
               throw outside(e);
             }
@@ -248,8 +298,11 @@ export async function runDeform(o, lib, libUrl, codes) {
           engine.dispose();
         }
       } else {
-        await inWorkers(threads, chunks, { lib: libUrl, module, spec }, points, dim, consume, outside);
+        await inWorkers(pool, threads, chunks, points, dim, memoryLimit, consume, outside);
+        pool.close();
+        pool = null;
       }
+      at.deform = performance.now();
       meshWriter?.finish();
       for (const w of writers) w.close();
       progress.finish();
@@ -262,8 +315,15 @@ export async function runDeform(o, lib, libUrl, codes) {
       process.off('SIGINT', onSignal);
       process.off('SIGTERM', onSignal);
     }
-    const wallMs = performance.now() - t0;
+    at.finish = performance.now();
+    const wallMs = at.finish - t0;
     if (o.json) {
+      const phasesMs = {};
+      let prev = 0;
+      for (const [k, v] of Object.entries(at)) {
+        phasesMs[k] = v - prev;
+        prev = v;
+      }
       process.stdout.write(
         `${JSON.stringify({
           method: o.method,
@@ -278,6 +338,8 @@ export async function runDeform(o, lib, libUrl, codes) {
           deformMs: totals.deformMs,
           formatMs: totals.formatMs,
           wallMs,
+          commandMs: at.finish - at.started,
+          phasesMs,
           threads,
           chunkPoints: chunk,
           chunks: chunks.length,
@@ -293,44 +355,50 @@ export async function runDeform(o, lib, libUrl, codes) {
       );
     }
   } finally {
+    pool?.close();
     cage.dispose();
   }
 }
 
 /**
- * Spreads `chunks` over `threads` workers, one chunk in flight per worker, and hands the
- * results to `consume` in chunk order (a chunk that finishes early waits for those before it).
+ * Spreads `chunks` over the first `threads` workers of `pool` and hands the results to
+ * `consume` in chunk order (a chunk that finishes early waits for those before it). Each
+ * worker has a second chunk queued while more than one chunk per worker is left, so that it
+ * does not wait for this thread between chunks; the last ones go one at a time, so that the
+ * workers finish together.
  */
-function inWorkers(threads, chunks, data, points, dim, consume, outside) {
+function inWorkers(pool, threads, chunks, points, dim, memoryLimit, consume, outside) {
   return new Promise((resolve, reject) => {
-    const workers = [];
+    pool.retire(threads);
+    const { workers } = pool;
+    const queued = new Map(workers.map((w) => [w, 0]));
     const waiting = new Map();
     let next = 0;
     let written = 0;
-    let failed = false;
+    let over = false;
     const stop = (e) => {
-      if (failed) return;
-      failed = true;
-      for (const w of workers) w.terminate();
+      if (over) return;
+      over = true;
       reject(e);
     };
     const give = (w) => {
-      if (next >= chunks.length) return;
-      const id = next++;
-      const [a, b] = chunks[id];
-      const p = points.slice(a * dim, b * dim);
-      w.postMessage({ id, points: p }, [p.buffer]);
+      while (next < chunks.length && queued.get(w) < (chunks.length - next > threads ? 2 : 1)) {
+        const id = next++;
+        const [a, b] = chunks[id];
+        const p = points.slice(a * dim, b * dim);
+        w.postMessage({ id, points: p, memoryLimit }, [p.buffer]);
+        queued.set(w, queued.get(w) + 1);
+      }
     };
-    for (let t = 0; t < threads; t++) {
-      const w = new Worker(new URL('./cli-worker.js', import.meta.url), { workerData: data });
-      workers.push(w);
-      w.on('message', (m) => {
-        if (failed) return;
+    pool.handlers = {
+      fail: stop,
+      message(w, m) {
+        if (over) return;
         if (m.error) {
-          const e = Object.assign(new Error(m.error.message), { code: m.error.code });
-          stop(outside(e));
+          stop(outside(Object.assign(new Error(m.error.message), { code: m.error.code })));
           return;
         }
+        queued.set(w, queued.get(w) - 1);
         waiting.set(m.id, m);
         give(w);
         try {
@@ -345,15 +413,12 @@ function inWorkers(threads, chunks, data, points, dim, consume, outside) {
           return;
         }
         if (written === chunks.length) {
-          failed = true;
-          Promise.all(workers.map((x) => x.terminate())).then(() => resolve(), reject);
+          over = true;
+          resolve();
         }
-      });
-      w.on('error', (e) => stop(new Error(`a worker thread failed: ${e.message}`)));
-      w.on('exit', (code) => {
-        if (!failed && code !== 0) stop(new Error(`a worker thread stopped (exit code ${code})`));
-      });
-    }
-    for (const w of workers) give(w);
+      },
+    };
+    if (pool.early) stop(pool.early);
+    else for (const w of workers) give(w);
   });
 }

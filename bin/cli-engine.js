@@ -1,10 +1,10 @@
 // One chunk of a streamed deformation: the coordinates of a block of points, every requested
 // pose applied to them, the results formatted as OBJ `v` records, and the coordinates freed.
 // The same code runs in the main thread (--threads 1) and in each worker thread.
-import { vertexLines } from './cli-obj.js';
+import { vertexBytes } from './cli-obj.js';
 
 /**
- * `spec`: { dim, cage: { positions, faces }, method, precision, params, poses, memoryLimit }.
+ * `spec`: { dim, cage: { positions, faces }, method, precision, params, poses }.
  * `cage`: an existing library cage for these positions (else one is built).
  */
 export function chunkEngine(lib, spec, cage = null) {
@@ -14,10 +14,10 @@ export function chunkEngine(lib, spec, cage = null) {
   // parameters only, so the frames built with the first chunk serve every chunk.
   let frames = null;
   return {
-    /** Points flat (`dim` per point) → per pose the `v` lines, and the chunk's figures. */
-    run(points) {
+    /** Points flat (`dim` per point) → per pose the `v` lines as bytes, and the chunk's figures. */
+    run(points, memoryLimit) {
       const t0 = performance.now();
-      const d = lib.CageDeformer.create(c, points, { method: spec.method, precision: spec.precision, memoryLimit: spec.memoryLimit });
+      const d = lib.CageDeformer.create(c, points, { method: spec.method, precision: spec.precision, memoryLimit });
       try {
         const t1 = performance.now();
         frames ??= spec.poses.map((p) => d.frame(p, spec.params));
@@ -27,7 +27,7 @@ export function chunkEngine(lib, spec, cage = null) {
           const t = performance.now();
           d.deformF64(f, spec.params, out);
           deformMs += performance.now() - t;
-          return vertexLines(out, spec.dim);
+          return vertexBytes(out, spec.dim);
         });
         const formatMs = performance.now() - t1 - deformMs;
         const pou = d.partitionOfUnityError(spec.params.nu);
