@@ -597,6 +597,29 @@ test('teach: the rotations menu switches the Somigliana panel between vertex and
   await page.screenshot({ path: join(shots, 'teach-bar-rotations.png') });
 });
 
+test('teach: the bent-bar preset comes posed (90° arc, blend 1, vertex rotations) with the drift visible, and point rotations take the content back into the cage', async () => {
+  await page.selectOption('#preset', 'bar-bent');
+  await settle();
+  const params = await T(() => window.__teach.params);
+  assert(params.blend === 1 && params.rotations === 'vertex', `the preset set ${JSON.stringify(params)}`);
+  assert((await page.inputValue('#blend')) === '1' && (await page.inputValue('#rotations')) === 'vertex', 'the controls do not show the preset\'s parameters');
+  // The pose: the end caps (vertices 16 → 20 and 36 → 0, opposite at rest) turned 90° apart, lengths kept.
+  const d = await T(() => window.__teach.deformed);
+  const cap = (a, b) => [d[2 * b] - d[2 * a], d[2 * b + 1] - d[2 * a + 1]];
+  const [right, left] = [cap(16, 20), cap(36, 0)];
+  assert(Math.abs(right[0] * left[0] + right[1] * left[1]) < 1e-9 && Math.abs(Math.hypot(...right) - 0.6) < 1e-9, `the caps are not a 90° bend: ${right} ${left}`);
+  const outside = () => T((ms) => Object.fromEntries(ms.map((m) => [m, window.__teach.outsideCage(m)])), METHODS);
+  const vertex = await outside();
+  await shot('somigliana', 'teach-bar-bent-vertex');
+  // The paper's scheme pulls much of the content out of the bent cage; MVC and Green keep (nearly) all of it in.
+  assert(vertex.somigliana > 0.2 && vertex.mvc < 0.01 && vertex.green < 0.05, `outside with vertex rotations: ${JSON.stringify(vertex)}`);
+  await page.selectOption('#rotations', 'point');
+  await settle();
+  const point = await outside();
+  await shot('somigliana', 'teach-bar-bent-point');
+  assert(point.somigliana < 0.03 && point.somigliana < vertex.somigliana / 10, `outside with point rotations: ${point.somigliana} (vertex ${vertex.somigliana})`);
+});
+
 test('teach: a self-intersecting cage is flagged (visible panel, red edges), without console errors', async () => {
   await page.click('#mode-draw');
   for (const [x, y] of [

@@ -68,7 +68,11 @@ export function bindControls(app: Teach): void {
     app.drawing = [];
     app.mode = 'deform';
     app.preset = ui.preset.value;
-    app.setRest(PRESETS[ui.preset.value].make());
+    const preset = PRESETS[ui.preset.value];
+    if (preset.params) app.params = { ...app.params, ...preset.params };
+    const rest = preset.make();
+    app.setRest(rest, preset.pose?.(rest));
+    if (preset.params) showSettings(app.snapshot());
     app.setMode('deform');
     app.commit();
   });

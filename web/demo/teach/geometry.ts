@@ -145,7 +145,45 @@ function ring(count: number, radius: (k: number) => number, start = Math.PI / 2)
   return Float64Array.from(out);
 }
 
-export const PRESETS: Record<string, { label: string; make: () => Flat }> = {
+/** The bar preset: 4:1, 16 × 4 boundary segments, centred on the origin. */
+function bar(): Flat {
+  const [l, h, nx, ny] = [2.4, 0.6, 16, 4];
+  const p: number[] = [];
+  for (let i = 0; i < nx; i++) p.push(-l / 2 + (l * i) / nx, -h / 2);
+  for (let j = 0; j < ny; j++) p.push(l / 2, -h / 2 + (h * j) / ny);
+  for (let i = 0; i < nx; i++) p.push(l / 2 - (l * i) / nx, h / 2);
+  for (let j = 0; j < ny; j++) p.push(-l / 2, h / 2 - (h * j) / ny);
+  return Float64Array.from(p);
+}
+
+/**
+ * A cage bent by 90° along a circular arc (as the quality benchmark's arc bend): the bar's
+ * centre line y = 0, of length 2.4, goes to the arc of radius ρ = 2.4/(π/2) about (0, ρ) with
+ * its length kept, cross-sections stay straight and normal to it; the result is centred.
+ */
+function arcBent(rest: Flat): Flat {
+  const rho = 2.4 / (Math.PI / 2);
+  const out = new Float64Array(rest.length);
+  for (let i = 0; i < rest.length; i += 2) {
+    const [x, y] = [rest[i] + 1.2, rest[i + 1]];
+    out[i] = (rho - y) * Math.sin(x / rho);
+    out[i + 1] = rho - (rho - y) * Math.cos(x / rho);
+  }
+  const xs = out.filter((_, i) => i % 2 === 0);
+  const ys = out.filter((_, i) => i % 2 === 1);
+  const [cx, cy] = [(Math.min(...xs) + Math.max(...xs)) / 2, (Math.min(...ys) + Math.max(...ys)) / 2];
+  for (let i = 0; i < out.length; i += 2) {
+    out[i] -= cx;
+    out[i + 1] -= cy;
+  }
+  return out;
+}
+
+/**
+ * The presets: the rest cage, and for a preset that comes posed, its deformed cage and the
+ * parameters it sets.
+ */
+export const PRESETS: Record<string, { label: string; make: () => Flat; pose?: (rest: Flat) => Flat; params?: { blend: number; rotations: 'vertex' | 'point' } }> = {
   square: {
     label: 'square',
     make: () => Float64Array.from([-1, -1, 0, -1, 1, -1, 1, 0, 1, 1, 0, 1, -1, 1, -1, 0]),
@@ -153,18 +191,11 @@ export const PRESETS: Record<string, { label: string; make: () => Flat }> = {
   star: { label: 'star', make: () => ring(10, (k) => (k % 2 === 0 ? 1.15 : 0.5)) },
   // A 4:1 bar with 16 × 4 boundary segments, to bend: with blend near 1 the paper's vertex
   // rotations pull its middle out of the cage, point rotations do not (docs/math.md#point-rotations).
-  bar: {
-    label: 'bar (to bend)',
-    make: () => {
-      const [l, h, nx, ny] = [2.4, 0.6, 16, 4];
-      const p: number[] = [];
-      for (let i = 0; i < nx; i++) p.push(-l / 2 + (l * i) / nx, -h / 2);
-      for (let j = 0; j < ny; j++) p.push(l / 2, -h / 2 + (h * j) / ny);
-      for (let i = 0; i < nx; i++) p.push(l / 2 - (l * i) / nx, h / 2);
-      for (let j = 0; j < ny; j++) p.push(-l / 2, h / 2 - (h * j) / ny);
-      return Float64Array.from(p);
-    },
-  },
+  bar: { label: 'bar (to bend)', make: bar },
+  // The bar already bent 90° at blend 1 with the paper's vertex rotations, whose drift pulls
+  // the content towards the centre of curvature and out of the cage; the rotations menu
+  // switches to point rotations, which keep it inside.
+  'bar-bent': { label: 'bar, bent (compare rotations)', make: bar, pose: arcBent, params: { blend: 1, rotations: 'vertex' } },
   'l-shape': {
     label: 'L-shape',
     make: () => Float64Array.from([-0.9, -1, 0, -1, 0.95, -1, 0.95, -0.2, 0, -0.2, -0.1, 0.4, -0.1, 1.05, -0.9, 1.05, -0.9, 0]),

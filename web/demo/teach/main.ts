@@ -44,6 +44,8 @@ interface TeachHooks {
   worldToClient(method: Method, x: number, y: number): { x: number; y: number };
   /** Sum of every deformed coordinate of a panel's content (NaN before the first deformation). */
   checksum(method: Method): number;
+  /** Fraction of a panel's deformed content points outside the deformed cage (NaN: none). */
+  outsideCage(method: Method): number;
   heat(method: Method): HeatStats | null;
   readouts(): Partial<Record<Method, Readout>>;
   /** The pose the explanation shows (its `engine` part: what pose2D returned). */
@@ -119,6 +121,16 @@ function hooks(app: Teach): TeachHooks {
     checksum(m) {
       const o = app.out[m];
       return o ? o.reduce((s, v) => s + v, 0) : NaN;
+    },
+    outsideCage(m) {
+      const o = app.out[m];
+      if (!o || !app.validation.ok) return NaN;
+      const cage = Cage.polygon(app.deformed);
+      try {
+        return cage.inside(o).reduce((n, x) => n + (x ? 0 : 1), 0) / (o.length / 2);
+      } finally {
+        cage.dispose();
+      }
     },
     heat(m) {
       return app.overlays.field ? (app.heatStats[m] ?? null) : null;
