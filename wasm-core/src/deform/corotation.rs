@@ -13,8 +13,8 @@
 //! global variant's normal stretches `η̄_k` (step 4 and bulging at β = 0), with no
 //! per-point solve (`Σ_i P T_i Pᵀ = I`). With `P = R S` and `y_i = Rᵀ(ṽ_i − c)`,
 //! `Σ_i T_i Sᵀ y_i = Σ_{a,b} S_ab Z_ab` with `Z_ab = Σ_i T_i e_b (y_i)_a`, which is linear in
-//! the stored row. So the coefficients are `d` face columns (the β = 0 face coefficients in
-//! R's frame), `d(d−1)/2` Cayley columns (3D: 3, 2D: 1) and `d³` columns `Z_ab` over the
+//! the stored row. So the coefficients are `d` face columns (the face coefficients of the β = 0
+//! form in R's frame, with the magnitudes `m̄_k`), `d(d−1)/2` Cayley columns (3D: 3, 2D: 1) and `d³` columns `Z_ab` over the
 //! vertex numbers; per point the kernel forms `S` from the Cayley columns and combines.
 
 use super::linalg::{cayley_vector, sym_pinv};
