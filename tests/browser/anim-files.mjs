@@ -45,4 +45,22 @@ export function watchMainThread() {
     requestAnimationFrame(count);
   };
   requestAnimationFrame(count);
+  // The traffic between the page and its workers: what each side sent, by message type, with the
+  // file a 'done' message carries. The export's sampling and file writing are in its worker when
+  // the page only sends 'start' and 'frame' and receives one 'cage' per frame and the file.
+  window.__workerTraffic = [];
+  const post = Worker.prototype.postMessage;
+  Worker.prototype.postMessage = function (m, t) {
+    if (m && typeof m.type === 'string') window.__workerTraffic.push({ from: 'page', type: m.type });
+    return post.call(this, m, t);
+  };
+  const listen = Worker.prototype.addEventListener;
+  Worker.prototype.addEventListener = function (type, fn, opts) {
+    if (type !== 'message') return listen.call(this, type, fn, opts);
+    return listen.call(this, type, (ev) => {
+      const m = ev.data;
+      if (m && typeof m.type === 'string') window.__workerTraffic.push({ from: 'worker', type: m.type, file: m.file instanceof Blob ? m.file.size : undefined });
+      return fn.call(this, ev);
+    }, opts);
+  };
 }
