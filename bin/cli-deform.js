@@ -208,7 +208,7 @@ export async function runDeform(o, lib, libUrl, codes) {
     if (perPoint > limit) {
       throw new Error(`the coordinates would need about ${size(perPoint)} even one point at a time but the memory limit is ${size(limit)}; raise --memory-limit`);
     }
-    const spec = { dim, cage: { positions: c.positions, faces: c.faces }, method: o.method, precision: o.precision, params, poses };
+    const spec = { dim, cage: { positions: c.positions, faces: c.faces }, method: o.method, precision: o.precision, params, poses, unity: Boolean(o.json) };
     // The workers start while the mesh is read (a small mesh may need fewer: the rest stop unused).
     const most = Math.max(1, Math.min(o.threads, Math.floor(limit / perPoint)));
     if (most > 1) pool = new Pool(most, { lib: libUrl, module, spec });

@@ -4,7 +4,8 @@
 import { vertexBytes } from './cli-obj.js';
 
 /**
- * `spec`: { dim, cage: { positions, faces }, method, precision, params, poses }.
+ * `spec`: { dim, cage: { positions, faces }, method, precision, params, poses, unity (whether
+ * to compute the partition-of-unity error) }.
  * `cage`: an existing library cage for these positions (else one is built).
  */
 export function chunkEngine(lib, spec, cage = null) {
@@ -30,7 +31,8 @@ export function chunkEngine(lib, spec, cage = null) {
           return vertexBytes(out, spec.dim);
         });
         const formatMs = performance.now() - t1 - deformMs;
-        const pou = d.partitionOfUnityError(spec.params.nu);
+        // A figure of --json only, and as dear as applying a pose: computed when asked for.
+        const pou = spec.unity ? d.partitionOfUnityError(spec.params.nu) : 0;
         return { blocks, pou, precomputeMs: t1 - t0, deformMs, formatMs };
       } finally {
         d.dispose();
