@@ -2,6 +2,7 @@
 //! in the layout of [`crate::layout`], in steps that can report progress or be cancelled.
 
 use crate::cage::AnyCage;
+use crate::coords::lane2::F2;
 use crate::coords::{green2, green3, mvc2, mvc3, somigliana2, somigliana3};
 use crate::error::Error;
 use crate::layout::{row_order, Layout, Precision};
@@ -35,9 +36,6 @@ pub struct Precompute {
     done: usize,
     scratch_v: Vec<f64>,
     scratch_f: Vec<f64>,
-    /// The second point's scratch of the two-point 3D Somigliana path.
-    scratch_v2: Vec<f64>,
-    scratch_f2: Vec<f64>,
     /// Stored position of each logical number of a row ([`row_order`]).
     order: Vec<u32>,
     /// 3D Somigliana: the cage's point-independent data (face geometry, edge table).
@@ -103,6 +101,27 @@ fn write_row(data: &mut Data, order: &[u32], n: usize, i: usize, v: &[f64], f: &
     }
 }
 
+/// Stores the coordinates of points `i` and `i + 1` (lanes 0 and 1 of `v`, `f`, in logical
+/// order) into their rows, as [`write_row`] does for one.
+#[inline]
+fn write_rows2(data: &mut Data, order: &[u32], n: usize, i: usize, v: &[F2], f: &[F2]) {
+    let (ov, of) = order.split_at(v.len());
+    macro_rules! store {
+        ($out:expr, $conv:expr) => {{
+            let (ra, rb) = $out[i * n..(i + 2) * n].split_at_mut(n);
+            for (&j, x) in ov.iter().zip(v).chain(of.iter().zip(f)) {
+                let [a, b] = x.lanes();
+                ra[j as usize] = $conv(a);
+                rb[j as usize] = $conv(b);
+            }
+        }};
+    }
+    match data {
+        Data::F32(out) => store!(out, |x: f64| x as f32),
+        Data::F64(out) => store!(out, |x: f64| x),
+    }
+}
+
 impl Precompute {
     /// Validates the points of `range` (indices into `points`, in points not numbers),
     /// checks the memory estimate against the limit, and allocates the storage.
@@ -158,8 +177,6 @@ impl Precompute {
             done: 0,
             scratch_v: vec![0.0; vlen],
             scratch_f: vec![0.0; flen],
-            scratch_v2: vec![0.0; vlen],
-            scratch_f2: vec![0.0; flen],
             order: row_order(layout.sections()),
             prep3: match (cage, method) {
                 (AnyCage::D3(c), Method::Somigliana) => Some(somigliana3::Prepared::new(&c.verts, &c.faces)),
@@ -184,9 +201,8 @@ impl Precompute {
             while start + 2 <= end {
                 let (i, j) = (start, start + 1);
                 let x = [DVec3::new(self.points[3 * i], self.points[3 * i + 1], self.points[3 * i + 2]), DVec3::new(self.points[3 * j], self.points[3 * j + 1], self.points[3 * j + 2])];
-                somigliana3::somigliana3_points2_with(prep, &c.faces, x, [&mut self.scratch_v, &mut self.scratch_v2], [&mut self.scratch_f, &mut self.scratch_f2]);
-                write_row(&mut self.coords.data, &self.order, n, i, &self.scratch_v, &self.scratch_f);
-                write_row(&mut self.coords.data, &self.order, n, j, &self.scratch_v2, &self.scratch_f2);
+                let (v, f) = somigliana3::somigliana3_points2_lanes(prep, &c.faces, x);
+                write_rows2(&mut self.coords.data, &self.order, n, i, v, f);
                 start += 2;
             }
         }

@@ -58,7 +58,7 @@
 //!   Biomed. Eng. 30(2), 1983.
 
 use crate::kernels::kelvin::traction_factors;
-use crate::coords::lane2::{Lane, F2};
+use crate::coords::lane2::{atan2, log1p_nonneg, Lane, F2};
 use glam::{DMat3, DVec3};
 use std::f64::consts::PI;
 
@@ -128,7 +128,7 @@ pub struct FaceContribution<T = f64> {
 type Sym2<T = f64> = [T; 3];
 
 #[inline(always)]
-fn axpy3<T: Lane>(acc: &mut Sym2<T>, a: T, m: &Sym2) {
+fn axpy3<T: Lane>(acc: &mut Sym2<T>, a: T, m: &Sym2<T>) {
     acc[0] += a * m[0];
     acc[1] += a * m[1];
     acc[2] += a * m[2];
@@ -136,89 +136,97 @@ fn axpy3<T: Lane>(acc: &mut Sym2<T>, a: T, m: &Sym2) {
 
 /// `acc += a m` for a constant `a` and a point-dependent `m`.
 #[inline(always)]
-fn axpy3c<T: Lane>(acc: &mut Sym2<T>, a: f64, m: &Sym2<T>) {
+fn axpy3c<T: Lane>(acc: &mut Sym2<T>, a: T, m: &Sym2<T>) {
     acc[0] += m[0] * a;
     acc[1] += m[1] * a;
     acc[2] += m[2] * a;
 }
 
-/// `E10 = ∫ dl / r` and `z` with `E30 = z / (r_P r_Q)`, for the edge `[l_p, l_q]`,
-/// `l_q = l_p + len`, squared line distance `d2`, endpoint distances `rp, rq`, and
-/// `e11 = r_Q − r_P`. Every branch is free of cancellation.
+/// The integrals of one edge `[l_p, l_q]`, `l_q = l_p + len`, with squared line distance
+/// `d2` and endpoint distances `rp, rq`: `[E10, E30, E11, E31, E32]`
+/// (`E_pk = ∫ l^k r^(−p) dl`). Each branch of the module documentation is formed with
+/// selects (no cancellation in any) before its one division, so both lanes run the same
+/// operations.
 #[inline(always)]
-fn edge_log(lp: f64, lq: f64, len: f64, d2: f64, rp: f64, rq: f64, e11: f64) -> (f64, f64) {
-    if lp >= 0.0 {
-        // Foot beyond P (before the edge): r + l has no cancellation.
-        let z = len * (lp + lq) / (lq * rp + lp * rq);
-        ((((len + e11) / (rp + lp)).ln_1p()), z)
-    } else if lq <= 0.0 {
-        // Foot beyond Q: r − l has no cancellation.
-        let z = len * (lp + lq) / (lq * rp + lp * rq);
-        ((((len - e11) / (rq - lq)).ln_1p()), z)
-    } else {
-        // Foot between the ends: E10 = log((r_Q + l_Q)(r_P − l_P)/D²), written as log1p of
-        // a sum of non-negative terms.
-        let cross = lq * rp - lp * rq; // both terms ≥ 0
-        let rprq_minus_d2 = (lp * lp * lq * lq + d2 * (lp * lp + lq * lq)) / (rp * rq + d2);
-        let num = rprq_minus_d2 - lp * lq + cross;
-        ((num / d2).ln_1p(), cross / d2)
-    }
+fn edge_integrals<T: Lane>(lp: T, lq: T, len: T, d2: T, rp: T, rq: T) -> [T; 5] {
+    let zero = T::splat(0.0);
+    let before = lp.ge(zero); // foot beyond P: r + l has no cancellation
+    let after = lq.le(zero); // foot beyond Q: r − l has no cancellation
+    let e11 = (lp + lq) * len / (rp + rq); // r_Q − r_P
+    // Foot between the ends: E10 = log((r_Q + l_Q)(r_P − l_P)/D²), as log1p of a ratio of
+    // sums of non-negative terms, `z = (l_Q r_P − l_P r_Q)/D²`.
+    let cross = lq * rp - lp * rq;
+    let rr = rp * rq;
+    let (lp2, lq2) = (lp * lp, lq * lq);
+    let mid_num = lp2 * lq2 + d2 * (lp2 + lq2) + (cross - lp * lq) * (rr + d2);
+    let mid_den = d2 * (rr + d2);
+    let out_num = T::select(before, e11 + len, -e11 + len);
+    let out_den = T::select(before, rp + lp, rq - lq);
+    let outer = T::or(before, after);
+    let e10 = log1p_nonneg(T::select(outer, out_num, mid_num) / T::select(outer, out_den, mid_den));
+    let zn = T::select(outer, (lp + lq) * len, cross);
+    let zd = T::select(outer, lq * rp + lp * rq, d2);
+    let inv_rr = T::splat(1.0) / rr;
+    let e30 = zn / zd * inv_rr;
+    let e31 = e11 * inv_rr;
+    [e10, e30, e11, e31, e10 - d2 * e30]
 }
 
 /// Integrals of one triangle for one point `x` (see the module documentation). `x` must
 /// not lie on the closed triangle.
 #[inline]
 pub fn face_contribution(f: &FaceGeometry, x: DVec3) -> FaceContribution {
-    face_contribution_by(f, [x.x, x.y, x.z], &mut NoEdgeCache)
+    face_contribution_by(&Consts::new(f), [x.x, x.y, x.z], &mut NoEdgeCache)
 }
 
-/// Where a face finds `(E10, z)` of its edges, which are the same for the two faces of an
-/// edge whatever its direction (`E10 = ∫ dl/r`, `E30 = z/(r_P r_Q) = ∫ dl/r³`).
+/// Where a face finds the integrals `[E10, E30, E11, E31, E32]` of its edges
+/// ([`edge_integrals`]), which the two faces of an edge share (`E11`, `E31`, odd in `l`,
+/// change sign with the edge's direction).
 trait EdgeCache<T> {
-    fn get(&mut self, e: usize) -> Option<(T, T)>;
-    fn put(&mut self, e: usize, v: (T, T));
+    fn get(&mut self, e: usize) -> Option<[T; 5]>;
+    fn put(&mut self, e: usize, v: [T; 5]);
 }
 
 struct NoEdgeCache;
 
 impl<T> EdgeCache<T> for NoEdgeCache {
     #[inline(always)]
-    fn get(&mut self, _: usize) -> Option<(T, T)> {
+    fn get(&mut self, _: usize) -> Option<[T; 5]> {
         None
     }
     #[inline(always)]
-    fn put(&mut self, _: usize, _: (T, T)) {}
+    fn put(&mut self, _: usize, _: [T; 5]) {}
 }
 
 /// The edges of one face in a point's memo of [`Prepared`]: the first face of an edge (in
 /// face order) computes its integrals, the later one reads them.
 struct FaceEdges<'a, T> {
     edges: &'a [FaceEdge; 3],
-    memo: &'a mut [(T, T)],
+    memo: &'a mut [[T; 5]],
 }
 
-impl<T: Copy> EdgeCache<T> for FaceEdges<'_, T> {
+impl<T: Lane> EdgeCache<T> for FaceEdges<'_, T> {
     #[inline(always)]
-    fn get(&mut self, e: usize) -> Option<(T, T)> {
-        let FaceEdge { id, first } = self.edges[e];
-        (!first).then(|| self.memo[id as usize])
+    fn get(&mut self, e: usize) -> Option<[T; 5]> {
+        let FaceEdge { id, first, sign } = self.edges[e];
+        (!first).then(|| {
+            let [e10, e30, e11, e31, e32] = self.memo[id as usize];
+            [e10, e30, e11 * sign, e31 * sign, e32]
+        })
     }
     #[inline(always)]
-    fn put(&mut self, e: usize, v: (T, T)) {
+    fn put(&mut self, e: usize, v: [T; 5]) {
         self.memo[self.edges[e].id as usize] = v;
     }
 }
 
-/// A face's edge: the undirected cage edge, and whether this face comes first among its faces.
+/// A face's edge: the undirected cage edge, whether this face comes first among its faces,
+/// and `±1` as it runs along or against the edge's direction in that first face.
 #[derive(Debug, Clone, Copy)]
 struct FaceEdge {
     id: u32,
     first: bool,
-}
-
-#[inline(always)]
-fn dot<T: Lane>(a: &[T; 3], b: DVec3) -> T {
-    a[0] * b.x + a[1] * b.y + a[2] * b.z
+    sign: f64,
 }
 
 #[inline(always)]
@@ -228,31 +236,89 @@ fn dot_t<T: Lane>(a: &[T; 3], b: &[T; 3]) -> T {
 
 /// `u a + v b + w c` for constant vectors and point-dependent weights, component `i`.
 #[inline(always)]
-fn comb<T: Lane>(a: DVec3, u: T, b: DVec3, v: T, c: DVec3, w: T) -> [T; 3] {
-    [u * a.x + v * b.x + w * c.x, u * a.y + v * b.y + w * c.y, u * a.z + v * b.z + w * c.z]
+fn comb<T: Lane>(a: &[T; 3], u: T, b: &[T; 3], v: T, c: &[T; 3], w: T) -> [T; 3] {
+    [u * a[0] + v * b[0] + w * c[0], u * a[1] + v * b[1] + w * c[1], u * a[2] + v * b[2] + w * c[2]]
+}
+
+/// One face edge's constants for [`face_contribution_by`], as numbers of the lane type.
+#[derive(Clone, Copy, Debug)]
+struct EdgeConsts<T> {
+    /// Unit direction in the face frame, its in-plane outward normal `m = (t_y, −t_x)`, length.
+    t: [T; 2],
+    m: [T; 2],
+    len: T,
+    /// `m mᵀ`, `sym(m tᵀ)`, `t tᵀ` as `[s11, s12, s22]`.
+    mm: Sym2<T>,
+    mt: Sym2<T>,
+    tt: Sym2<T>,
+}
+
+/// A face's point-independent numbers ([`FaceGeometry`] and what follows from it) in the
+/// lane type: for [`F2`] each is already in both lanes, so the hot loop multiplies vectors
+/// it loads instead of splatting scalars.
+#[derive(Clone, Copy, Debug)]
+struct Consts<T> {
+    p: [[T; 3]; 3],
+    e1: [T; 3],
+    e2: [T; 3],
+    n: [T; 3],
+    two_area: T,
+    edge: [EdgeConsts<T>; 3],
+    /// Per corner `j`: `k = len_j / 2A` and the hat function's gradient `(−t_y k, t_x k)`.
+    hat: [[T; 3]; 3],
+}
+
+impl<T: Lane> Consts<T> {
+    fn new(f: &FaceGeometry) -> Consts<T> {
+        let v = |d: DVec3| [T::splat(d.x), T::splat(d.y), T::splat(d.z)];
+        let sp = |a: [f64; 3]| a.map(T::splat);
+        Consts {
+            p: f.p.map(v),
+            e1: v(f.e1),
+            e2: v(f.e2),
+            n: v(f.n),
+            two_area: T::splat(f.two_area),
+            edge: std::array::from_fn(|e| {
+                let [tx, ty] = f.t[e];
+                EdgeConsts {
+                    t: [T::splat(tx), T::splat(ty)],
+                    m: [T::splat(ty), T::splat(-tx)],
+                    len: T::splat(f.len[e]),
+                    mm: sp([ty * ty, -tx * ty, tx * tx]),
+                    mt: sp([tx * ty, 0.5 * (ty * ty - tx * tx), -tx * ty]),
+                    tt: sp([tx * tx, tx * ty, ty * ty]),
+                }
+            }),
+            hat: std::array::from_fn(|j| {
+                let k = f.len[j] * f.inv_two_area;
+                let [tx, ty] = f.t[j];
+                sp([k, -ty * k, tx * k])
+            }),
+        }
+    }
 }
 
 /// [`face_contribution`] with the edge integrals looked up in (and added to) `cache`, for
 /// one point (`T = f64`) or two (`T = F2`; the same operations in the same order per lane).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // corner and edge indices are the mathematics' own
-fn face_contribution_by<T: Lane>(f: &FaceGeometry, x: [T; 3], cache: &mut impl EdgeCache<T>) -> FaceContribution<T> {
-    let rel = |p: DVec3| [T::splat(p.x) - x[0], T::splat(p.y) - x[1], T::splat(p.z) - x[2]];
+fn face_contribution_by<T: Lane>(f: &Consts<T>, x: [T; 3], cache: &mut impl EdgeCache<T>) -> FaceContribution<T> {
+    let rel = |p: [T; 3]| [p[0] - x[0], p[1] - x[1], p[2] - x[2]];
     let r = [rel(f.p[0]), rel(f.p[1]), rel(f.p[2])];
     let rl = [dot_t(&r[0], &r[0]).sqrt(), dot_t(&r[1], &r[1]).sqrt(), dot_t(&r[2], &r[2]).sqrt()];
-    let h = dot(&r[0], f.n);
+    let h = dot_t(&r[0], &f.n);
     // In-plane coordinates of the corners relative to the foot of x.
     let q = [
-        [dot(&r[0], f.e1), dot(&r[0], f.e2)],
-        [dot(&r[1], f.e1), dot(&r[1], f.e2)],
-        [dot(&r[2], f.e1), dot(&r[2], f.e2)],
+        [dot_t(&r[0], &f.e1), dot_t(&r[0], &f.e2)],
+        [dot_t(&r[1], &f.e1), dot_t(&r[1], &f.e2)],
+        [dot_t(&r[2], &f.e1), dot_t(&r[2], &f.e2)],
     ];
     // Signed solid angle, Van Oosterom–Strackee; det[r0 r1 r2] = 2A h.
     let den = rl[0] * rl[1] * rl[2]
         + dot_t(&r[0], &r[1]) * rl[2]
         + dot_t(&r[1], &r[2]) * rl[0]
         + dot_t(&r[2], &r[0]) * rl[1];
-    let omega = (h * f.two_area).atan2(den) * 2.0;
+    let omega = atan2(h * f.two_area, den) * 2.0;
 
     let zero = T::splat(0.0);
     let mut se10 = zero; // Σ s E10
@@ -264,34 +330,25 @@ fn face_contribution_by<T: Lane>(f: &FaceGeometry, x: [T; 3], cache: &mut impl E
     let mut r3x: Sym2<T> = [zero; 3]; // Σ m_x ∫_e ρρᵀ/r³
     let mut r3y: Sym2<T> = [zero; 3]; // Σ m_y ∫_e ρρᵀ/r³
     let mut s_edge = [zero; 3];
-    for e in 0..3 {
+    // The edge and corner loops are written out (a closure called with each index): with
+    // constant indices the compiler keeps their arrays in registers instead of memory.
+    let mut edge =
+    |e: usize| {
         let ip = (e + 1) % 3;
         let iq = (e + 2) % 3;
-        let [tx, ty] = f.t[e];
-        let len = f.len[e];
-        let (mx, my) = (ty, -tx);
+        let EdgeConsts { t: [tx, ty], m: [mx, my], len, mm, mt, tt } = f.edge[e];
         let s = q[ip][0] * mx + q[ip][1] * my;
         s_edge[e] = s;
-        let lp = q[ip][0] * tx + q[ip][1] * ty;
-        let lq = lp + len;
-        let (rp, rq) = (rl[ip], rl[iq]);
-        let d2 = s * s + h * h;
-        let e11 = (lp + lq) * len / (rp + rq);
-        let (e10, z) = match cache.get(e) {
+        let [e10, e30, e11, e31, e32] = match cache.get(e) {
             Some(v) => v,
             None => {
-                let v = T::map7([lp, lq, T::splat(len), d2, rp, rq, e11], |[lp, lq, len, d2, rp, rq, e11]| edge_log(lp, lq, len, d2, rp, rq, e11));
+                let lp = q[ip][0] * tx + q[ip][1] * ty;
+                let lq = lp + len;
+                let v = edge_integrals(lp, lq, len, s * s + h * h, rl[ip], rl[iq]);
                 cache.put(e, v);
                 v
             }
         };
-        let inv_rr = T::splat(1.0) / (rp * rq);
-        let e30 = z * inv_rr;
-        let e31 = e11 * inv_rr;
-        let e32 = e10 - d2 * e30;
-        let mm: Sym2 = [ty * ty, -tx * ty, tx * tx];
-        let mt: Sym2 = [tx * ty, 0.5 * (ty * ty - tx * tx), -tx * ty];
-        let tt: Sym2 = [tx * tx, tx * ty, ty * ty];
 
         se10 += s * e10;
         ve10[0] += e10 * mx;
@@ -312,7 +369,10 @@ fn face_contribution_by<T: Lane>(f: &FaceGeometry, x: [T; 3], cache: &mut impl E
         axpy3(&mut me, e32, &tt);
         axpy3c(&mut r3x, mx, &me);
         axpy3c(&mut r3y, my, &me);
-    }
+    };
+    edge(0);
+    edge(1);
+    edge(2);
 
     // Moments (in the face frame).
     let m1 = se10 - h * omega; // ∫ 1/r
@@ -332,15 +392,14 @@ fn face_contribution_by<T: Lane>(f: &FaceGeometry, x: [T; 3], cache: &mut impl E
     let t3x: Sym2<T> = [h3 * (g1[0] * 2.0 - r3x[0]), h3 * (g1[1] - r3x[1]), h3 * (-r3x[2])];
     let t3y: Sym2<T> = [h3 * (-r3y[0]), h3 * (g1[0] - r3y[1]), h3 * (g1[1] * 2.0 - r3y[2])];
 
-    let (e1, e2, n) = (f.e1, f.e2, f.n);
+    let (e1, e2, n) = (&f.e1, &f.e2, &f.n);
     let gw = comb(n, omega, e1, g1[0], e2, g1[1]);
     let mut out = FaceContribution { a: m1, g: [gw[0] * h, gw[1] * h, gw[2] * h], corner: [[zero; 9]; 3] };
-    for j in 0..3 {
+    let mut corner =
+    |j: usize| {
         // Hat function of corner j: φ_j = β + g·ρ, from the opposite edge j.
-        let k = f.len[j] * f.inv_two_area;
+        let [k, gx, gy] = f.hat[j];
         let beta = s_edge[j] * k;
-        let [tx, ty] = f.t[j];
-        let (gx, gy) = (-ty * k, tx * k);
         let qnn = beta * p0 + h * (r1[0] * gx + r1[1] * gy);
         let v = [
             beta * r1[0] + h * (r2[0] * gx + r2[1] * gy),
@@ -360,16 +419,19 @@ fn face_contribution_by<T: Lane>(f: &FaceGeometry, x: [T; 3], cache: &mut impl E
         let c1v = comb(e1, s[1], e2, s[2], n, v[1]); // F Ql e_2
         let c2 = comb(e1, v[0], e2, v[1], n, qnn); // F Ql e_3
         // Q = c0 e1ᵀ + c1 e2ᵀ + c2 nᵀ
-        let qxx = c0[0] * e1.x + c1v[0] * e2.x + c2[0] * n.x;
-        let qyy = c0[1] * e1.y + c1v[1] * e2.y + c2[1] * n.y;
-        let qzz = c0[2] * e1.z + c1v[2] * e2.z + c2[2] * n.z;
-        let qxy = c0[0] * e1.y + c1v[0] * e2.y + c2[0] * n.y;
-        let qxz = c0[0] * e1.z + c1v[0] * e2.z + c2[0] * n.z;
-        let qyz = c0[1] * e1.z + c1v[1] * e2.z + c2[1] * n.z;
+        let qxx = c0[0] * e1[0] + c1v[0] * e2[0] + c2[0] * n[0];
+        let qyy = c0[1] * e1[1] + c1v[1] * e2[1] + c2[1] * n[1];
+        let qzz = c0[2] * e1[2] + c1v[2] * e2[2] + c2[2] * n[2];
+        let qxy = c0[0] * e1[1] + c1v[0] * e2[1] + c2[0] * n[1];
+        let qxz = c0[0] * e1[2] + c1v[0] * e2[2] + c2[0] * n[2];
+        let qyz = c0[1] * e1[2] + c1v[1] * e2[2] + c2[1] * n[2];
         // w = (u × n) lifted: (u_y e1 − u_x e2)
-        let w = [u[1] * e1.x - u[0] * e2.x, u[1] * e1.y - u[0] * e2.y, u[1] * e1.z - u[0] * e2.z];
+        let w = [u[1] * e1[0] - u[0] * e2[0], u[1] * e1[1] - u[0] * e2[1], u[1] * e1[2] - u[0] * e2[2]];
         out.corner[j] = [qxx, qyy, qzz, qxy, qxz, qyz, w[0], w[1], w[2]];
-    }
+    };
+    corner(0);
+    corner(1);
+    corner(2);
     out
 }
 
@@ -433,13 +495,18 @@ pub fn somigliana3_point(
 /// are computed once per point instead of twice.
 #[derive(Debug, Clone)]
 pub struct Prepared {
-    geoms: Vec<FaceGeometry>,
+    geoms: Vec<Consts<f64>>,
+    geoms2: Vec<Consts<F2>>,
     /// Per face, per edge `e` (from corner `e+1` to `e+2`).
     face_edges: Vec<[FaceEdge; 3]>,
-    /// `(E10, z)` per edge for the current point, written by the edge's first face.
-    memo: Vec<(f64, f64)>,
+    /// The edge integrals per edge for the current point, written by the edge's first face.
+    memo: Vec<[f64; 5]>,
     /// The same for the current two points ([`somigliana3_points2_with`]).
-    memo2: Vec<(F2, F2)>,
+    memo2: Vec<[F2; 5]>,
+    /// The two points' vertex and face numbers, interleaved (one [`F2`] per number), so that
+    /// the faces add their lanes without taking them apart.
+    acc2: Vec<F2>,
+    face2: Vec<F2>,
 }
 
 impl Prepared {
@@ -452,17 +519,47 @@ impl Prepared {
                 std::array::from_fn(|e| {
                     let (a, b) = (f[(e + 1) % 3], f[(e + 2) % 3]);
                     let n = ids.len() as u32;
-                    let id = *ids.entry((a.min(b), a.max(b))).or_insert(n);
-                    FaceEdge { id, first: id == n }
+                    let &mut (id, dir) = ids.entry((a.min(b), a.max(b))).or_insert((n, a < b));
+                    FaceEdge { id, first: id == n, sign: if dir == (a < b) { 1.0 } else { -1.0 } }
                 })
             })
             .collect();
+        let zero = F2::splat(0.0);
+        let geoms: Vec<FaceGeometry> = faces.iter().map(|f| FaceGeometry::new(verts[f[0]], verts[f[1]], verts[f[2]])).collect();
         Prepared {
-            geoms: faces.iter().map(|f| FaceGeometry::new(verts[f[0]], verts[f[1]], verts[f[2]])).collect(),
+            geoms: geoms.iter().map(Consts::new).collect(),
+            geoms2: geoms.iter().map(Consts::new).collect(),
             face_edges,
-            memo: vec![(0.0, 0.0); ids.len()],
-            memo2: vec![(F2::splat(0.0), F2::splat(0.0)); ids.len()],
+            memo: vec![[0.0; 5]; ids.len()],
+            memo2: vec![[zero; 5]; ids.len()],
+            acc2: vec![zero; VERTEX_STRIDE * verts.len()],
+            face2: vec![zero; FACE_STRIDE * faces.len()],
         }
+    }
+}
+
+/// The numbers of one point (`T = f64`) or two (`T = F2`) into `vert` and `face`
+/// (overwritten; `vert` may be shorter than the cage's vertices only if no face uses the rest).
+#[inline(always)]
+fn accumulate<T: Lane>(
+    geoms: &[Consts<T>],
+    face_edges: &[[FaceEdge; 3]],
+    memo: &mut [[T; 5]],
+    faces: &[[usize; 3]],
+    x: [T; 3],
+    vert: &mut [T],
+    face: &mut [T],
+) {
+    vert.fill(T::splat(0.0));
+    for (k, ((fc, g), fe)) in faces.iter().zip(geoms).zip(face_edges).enumerate() {
+        let c = face_contribution_by(g, x, &mut FaceEdges { edges: fe, memo });
+        for j in 0..3 {
+            let o = &mut vert[VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE];
+            for (oi, ci) in o.iter_mut().zip(&c.corner[j]) {
+                *oi += *ci;
+            }
+        }
+        face[FACE_STRIDE * k..FACE_STRIDE * k + FACE_STRIDE].copy_from_slice(&[c.a, c.g[0], c.g[1], c.g[2]]);
     }
 }
 
@@ -481,19 +578,7 @@ pub fn somigliana3_point_with(
     assert_eq!(prep.geoms.len(), faces.len(), "prepared for another cage");
     assert_eq!(face_out.len(), FACE_STRIDE * faces.len(), "face_out length");
     assert!(vert_out.len().is_multiple_of(VERTEX_STRIDE), "vert_out length");
-    vert_out.fill(0.0);
-    for (k, fc) in faces.iter().enumerate() {
-        let mut edges = FaceEdges { edges: &prep.face_edges[k], memo: &mut prep.memo };
-        let c = face_contribution_by(&prep.geoms[k], [x.x, x.y, x.z], &mut edges);
-        for j in 0..3 {
-            let o = &mut vert_out[VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE];
-            for (oi, ci) in o.iter_mut().zip(&c.corner[j]) {
-                *oi += ci;
-            }
-        }
-        face_out[FACE_STRIDE * k..FACE_STRIDE * k + FACE_STRIDE]
-            .copy_from_slice(&[c.a, c.g[0], c.g[1], c.g[2]]);
-    }
+    accumulate(&prep.geoms, &prep.face_edges, &mut prep.memo, faces, [x.x, x.y, x.z], vert_out, face_out);
 }
 
 /// [`somigliana3_point_with`] for two points at once, one per lane of the arithmetic
@@ -509,32 +594,32 @@ pub fn somigliana3_points2_with(
     vert_out: [&mut [f64]; 2],
     face_out: [&mut [f64]; 2],
 ) {
-    assert_eq!(prep.geoms.len(), faces.len(), "prepared for another cage");
     let [v0, v1] = vert_out;
     let [f0, f1] = face_out;
     for f in [&*f0, &*f1] {
         assert_eq!(f.len(), FACE_STRIDE * faces.len(), "face_out length");
     }
-    assert!(v0.len().is_multiple_of(VERTEX_STRIDE) && v0.len() == v1.len(), "vert_out length");
-    v0.fill(0.0);
-    v1.fill(0.0);
-    let xs = [F2::new(x[0].x, x[1].x), F2::new(x[0].y, x[1].y), F2::new(x[0].z, x[1].z)];
-    for (k, fc) in faces.iter().enumerate() {
-        let mut edges = FaceEdges { edges: &prep.face_edges[k], memo: &mut prep.memo2 };
-        let c = face_contribution_by(&prep.geoms[k], xs, &mut edges);
-        for j in 0..3 {
-            let at = VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE;
-            let (o0, o1) = (&mut v0[at.clone()], &mut v1[at]);
-            for (i, ci) in c.corner[j].iter().enumerate() {
-                let [a, b] = ci.lanes();
-                o0[i] += a;
-                o1[i] += b;
-            }
-        }
-        let (a, g) = (c.a.lanes(), c.g.map(|v| v.lanes()));
-        f0[FACE_STRIDE * k..FACE_STRIDE * k + FACE_STRIDE].copy_from_slice(&[a[0], g[0][0], g[1][0], g[2][0]]);
-        f1[FACE_STRIDE * k..FACE_STRIDE * k + FACE_STRIDE].copy_from_slice(&[a[1], g[0][1], g[1][1], g[2][1]]);
+    assert!(v0.len() == prep.acc2.len() && v1.len() == prep.acc2.len(), "vert_out length");
+    let (acc, face) = somigliana3_points2_lanes(prep, faces, x);
+    for ((a, b), c) in v0.iter_mut().zip(v1.iter_mut()).zip(acc) {
+        [*a, *b] = c.lanes();
     }
+    for ((a, b), c) in f0.iter_mut().zip(f1.iter_mut()).zip(face) {
+        [*a, *b] = c.lanes();
+    }
+}
+
+/// [`somigliana3_points2_with`] leaving the numbers of the two points interleaved, lane 0
+/// the first point's: `(vertex numbers, face numbers)` in the layout of
+/// [`somigliana3_point`]'s outputs, valid until the next call.
+///
+/// # Panics
+/// If `prep` was made for other faces.
+pub fn somigliana3_points2_lanes<'a>(prep: &'a mut Prepared, faces: &[[usize; 3]], x: [DVec3; 2]) -> (&'a [F2], &'a [F2]) {
+    assert_eq!(prep.geoms.len(), faces.len(), "prepared for another cage");
+    let xs = [F2::new(x[0].x, x[1].x), F2::new(x[0].y, x[1].y), F2::new(x[0].z, x[1].z)];
+    accumulate(&prep.geoms2, &prep.face_edges, &mut prep.memo2, faces, xs, &mut prep.acc2, &mut prep.face2);
+    (&prep.acc2, &prep.face2)
 }
 
 /// Kelvin vertex coordinate `T_i = c₁ (q_i I + W_i) + c₂ Q_i` from one vertex's 9 stored
