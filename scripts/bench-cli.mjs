@@ -1,8 +1,10 @@
 // The command line's part of `npm run bench` (also runnable alone: `node scripts/bench-cli.mjs
 // [--json] [--quick]`): `somigliana deform` on the horse with 1 thread and with every core
-// (speed-up and peak memory), and on 1 000 000 points generated inside the bar's cage (peak
-// memory). The peak memory is the CLI's own figure (`maxRSSBytes` of its --json output: the
-// process's maximum resident set, worker threads included).
+// (speed-up of the deformation and of the whole process, the phases, peak memory), and on
+// 1 000 000 points generated inside the bar's cage (peak memory). The peak memory is the CLI's
+// own figure (`maxRSSBytes` of its --json output: the process's maximum resident set, worker
+// threads included). `--threads 1` computes its chunks in the main thread, one core's work
+// with no worker to start or to feed, so the speed-up is against the best one-core run.
 import { execFile, execFileSync } from 'node:child_process';
 import { promisify } from 'node:util';
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -77,43 +79,59 @@ export async function benchCli({ root, lib, say, quick }) {
     const all = availableParallelism();
     if (existsSync(join(horse, 'horse.obj'))) {
       const base = ['--mesh', join(horse, 'horse.obj'), '--cage', join(horse, 'bounding_meshb.obj'), '--deformed-cage', join(horse, 'deformed_bounding_mesh1b.obj')];
-      const rounds = quick ? 1 : 3;
+      const rounds = quick ? 1 : 11;
       const runs = [];
       // 1 thread and every core alternate round by round (this shared machine's speed drifts).
       // Each round also runs `all` one-thread copies at once: the speed-up of independent
       // processes, the most that the machine gives at that moment.
       for (let r = 0; r < rounds; r++) {
-        const one = cli(root, [...base, '--threads', '1', '--out', join(dir, 'h1.obj')]);
-        const many = cli(root, [...base, '--threads', String(all), '--out', join(dir, 'hn.obj')]);
+        // Which goes first alternates too, so that a drift does not favour one.
+        const first = r % 2 === 0 ? '1' : String(all);
+        const out = {};
+        for (const t of [first, first === '1' ? String(all) : '1']) out[t] = cli(root, [...base, '--threads', t, '--out', join(dir, t === '1' ? 'h1.obj' : 'hn.obj')]);
+        const one = out['1'];
+        const many = out[String(all)];
         const copies = await cliTogether(root, all, [...base, '--threads', '1'], join(dir, 'copy'));
         runs.push({ one, many, ceiling: (all * one.wallMs) / Math.max(...copies.map((c) => c.wallMs)) });
       }
       const same = readFileSync(join(dir, 'h1.obj')).equals(readFileSync(join(dir, 'hn.obj')));
       const ratios = runs.map((r) => r.one.wallMs / r.many.wallMs);
       const speedup = median(ratios);
+      const processRatios = runs.map((r) => r.one.processMs / r.many.processMs);
       const ceilings = runs.map((r) => r.ceiling);
+      const phases = (k) => Object.fromEntries(Object.keys(runs[0][k].phasesMs).map((p) => [p, median(runs.map((r) => r[k].phasesMs[p]))]));
       results.horse = {
         points: runs[0].one.points,
         threads: runs[0].many.threads,
         rounds,
-        oneThreadMs: Math.min(...runs.map((r) => r.one.wallMs)),
-        allThreadsMs: Math.min(...runs.map((r) => r.many.wallMs)),
-        speedup: { value: speedup, target: TARGET_SPEEDUP, spread: [Math.min(...ratios), Math.max(...ratios)] },
+        oneThreadMs: median(runs.map((r) => r.one.wallMs)),
+        allThreadsMs: median(runs.map((r) => r.many.wallMs)),
+        speedup: { value: speedup, target: TARGET_SPEEDUP, spread: [Math.min(...ratios), Math.max(...ratios)], rounds: ratios },
+        processSpeedup: { value: median(processRatios), spread: [Math.min(...processRatios), Math.max(...processRatios)] },
+        processMs: { oneThread: median(runs.map((r) => r.one.processMs)), allThreads: median(runs.map((r) => r.many.processMs)) },
+        phasesMs: { oneThread: phases('one'), allThreads: phases('many') },
         independentCopiesSpeedup: { value: median(ceilings), spread: [Math.min(...ceilings), Math.max(...ceilings)] },
         maxRSSBytes: { oneThread: Math.max(...runs.map((r) => r.one.maxRSSBytes)), allThreads: Math.max(...runs.map((r) => r.many.maxRSSBytes)) },
-        cpuMs: { oneThread: Math.min(...runs.map((r) => r.one.cpuMs)), allThreads: Math.min(...runs.map((r) => r.many.cpuMs)) },
+        cpuMs: { oneThread: median(runs.map((r) => r.one.cpuMs)), allThreads: median(runs.map((r) => r.many.cpuMs)) },
         wholeMatrixBytes: runs[0].one.storedBytes,
         identicalOutput: same,
       };
       const h = results.horse;
-      say(`\nCLI: somigliana deform on the horse (${h.points} points, f64), ${rounds} alternating rounds, ${all} cores`);
-      say(`threads   wall ms   CPU ms   peak memory`);
-      say(`1       ${h.oneThreadMs.toFixed(0).padStart(9)} ${h.cpuMs.oneThread.toFixed(0).padStart(8)}   ${mb(h.maxRSSBytes.oneThread).padStart(11)}`);
-      say(`${String(h.threads).padEnd(7)} ${h.allThreadsMs.toFixed(0).padStart(9)} ${h.cpuMs.allThreads.toFixed(0).padStart(8)}   ${mb(h.maxRSSBytes.allThreads).padStart(11)}   (the whole coordinate matrix would be ${mb(h.wholeMatrixBytes)})`);
-      say(`(CPU: the process's user + system time, all threads; a speed-up below the thread count with the same CPU time means the cores were busy with other work)`);
+      const ms = (x) => x.toFixed(0).padStart(7);
+      say(`\nCLI: somigliana deform on the horse (${h.points} points, f64), ${rounds} alternating rounds (medians), ${all} cores`);
+      say(`threads  deform ms  process ms   CPU ms   peak memory   phases ms: startup wasm cage mesh deform finish`);
+      for (const [t, k] of [['1', 'oneThread'], [String(h.threads), 'allThreads']]) {
+        const p = h.phasesMs[k];
+        say(
+          `${t.padEnd(7)} ${ms(k === 'oneThread' ? h.oneThreadMs : h.allThreadsMs)}    ${ms(h.processMs[k])}  ${ms(h.cpuMs[k])}   ${mb(h.maxRSSBytes[k]).padStart(11)}   ${['started', 'wasm', 'cage', 'mesh', 'deform', 'finish'].map((x) => p[x].toFixed(0)).join(' ')}`,
+        );
+      }
+      say(`(deform: from the mesh read to the last byte written, the part that threads share out; process: the whole command, Node's start included;`);
+      say(` CPU: the process's user + system time, all threads. The whole coordinate matrix would be ${mb(h.wholeMatrixBytes)}.)`);
       say(
         `speed-up ${speedup.toFixed(2)} (rounds ${ratios.map((x) => x.toFixed(2)).join(', ')})   target ≥ ${TARGET_SPEEDUP} on 2 cores ${speedup >= TARGET_SPEEDUP ? 'ok' : 'MISSED'}${all !== 2 ? ` (this machine has ${all})` : ''}; outputs identical: ${same ? 'yes' : 'NO'}`,
       );
+      say(`whole process: speed-up ${h.processSpeedup.value.toFixed(2)} (rounds ${processRatios.map((x) => x.toFixed(2)).join(', ')}); the serial start (Node, wasm, reading the inputs) is in both`);
       say(`${all} independent one-thread runs at once, against one alone: ${median(ceilings).toFixed(2)} (rounds ${ceilings.map((x) => x.toFixed(2)).join(', ')}), what the machine allowed`);
     } else {
       say('\n(../shared/data/horse not found: the CLI horse case is skipped)');
