@@ -2,13 +2,15 @@
 //! in the layout of [`crate::layout`], in steps that can report progress or be cancelled.
 
 use crate::cage::AnyCage;
-use crate::coords::lane2::F2;
+use crate::cage3::{point_triangle_distance, Cage3};
+use crate::coords::lane2::{atan2, F2};
 use crate::coords::{green2, green3, mvc2, mvc3, somigliana2, somigliana3};
 use crate::error::Error;
 use crate::layout::{row_order, Layout, Precision};
 use crate::method::Method;
 use crate::store::{Coordinates, Data};
 use glam::{DVec2, DVec3};
+use std::f64::consts::PI;
 use std::ops::Range;
 
 /// Options of a precompute.
@@ -58,15 +60,11 @@ pub fn check_points(cage: &AnyCage, method: Method, points: &[f64], offset: usiz
         let total = points.len() / d;
         let mut first = Vec::new();
         let mut count = 0;
-        let mut inside3 = match cage {
-            AnyCage::D3(c) => Some(c.inside_test()),
-            AnyCage::D2(_) => None,
+        let inside: Vec<bool> = match cage {
+            AnyCage::D3(c) => Inside3::new(c).all(points),
+            AnyCage::D2(_) => points.chunks_exact(d).map(|p| cage.contains(p)).collect(),
         };
-        for (i, p) in points.chunks_exact(d).enumerate() {
-            let inside = match &mut inside3 {
-                Some(t) => t.contains(DVec3::new(p[0], p[1], p[2])),
-                None => cage.contains(p),
-            };
+        for (i, &inside) in inside.iter().enumerate() {
             if !inside {
                 count += 1;
                 if first.len() < 10 {
@@ -79,6 +77,174 @@ pub fn check_points(cage: &AnyCage, method: Method, points: &[f64], offset: usiz
         }
     }
     Ok(())
+}
+
+/// [`Cage3::contains`] for the points of a precompute. The winding number of a closed,
+/// oriented cage (which `Cage3::new` guarantees) is the signed number of faces that a ray from
+/// the point crosses: along +x, most faces are passed over by comparing bounds, and a crossing
+/// is decided by three signed areas in the (y, z) plane and the plane's x at the point. Where the
+/// ray passes within a margin of an edge or the point of a crossed face (rounding could decide
+/// there), the winding number is summed from the solid angles instead, as `Cage3::contains`
+/// does, two points at a time in the lanes of [`F2`]; the distance to the surface is then
+/// checked as there.
+struct Inside3<'a> {
+    cage: &'a Cage3,
+    /// Per face `(b − a) × (c − a)` and its length.
+    normals: Vec<(DVec3, f64)>,
+    /// Per face: corner `a`, the normal `(b − a) × (c − a)` and `1e-12 × diameter × |normal|`.
+    planes: Vec<[f64; 7]>,
+    /// Per face: `[y_min, y_max, z_min, z_max, x_max]` of its corners.
+    bounds: Vec<[f64; 5]>,
+    /// Signed areas at most this are too close to call (`1e-10 × diameter²`).
+    area_margin: f64,
+    /// Per vertex: `v − x` and its length, for two points.
+    r: Vec<([F2; 3], F2)>,
+}
+
+impl<'a> Inside3<'a> {
+    fn new(cage: &'a Cage3) -> Inside3<'a> {
+        let normals: Vec<(DVec3, f64)> = cage
+            .faces
+            .iter()
+            .map(|&[a, b, c]| {
+                let n = (cage.verts[b] - cage.verts[a]).cross(cage.verts[c] - cage.verts[a]);
+                (n, n.length())
+            })
+            .collect();
+        let bounds = cage
+            .faces
+            .iter()
+            .map(|f| {
+                let [a, b, c] = f.map(|i| cage.verts[i]);
+                [a.y.min(b.y).min(c.y), a.y.max(b.y).max(c.y), a.z.min(b.z).min(c.z), a.z.max(b.z).max(c.z), a.x.max(b.x).max(c.x)]
+            })
+            .collect();
+        let zero = ([F2::splat(0.0); 3], F2::splat(0.0));
+        let eps = 1e-12 * cage.diameter;
+        let planes = cage.faces.iter().zip(&normals).map(|(f, &(n, nl)): (&[usize; 3], &(DVec3, f64))| {
+            let a = cage.verts[f[0]];
+            [a.x, a.y, a.z, n.x, n.y, n.z, eps * nl]
+        });
+        let planes = planes.collect();
+        Inside3 { cage, normals, planes, bounds, area_margin: 1e-10 * cage.diameter * cage.diameter, r: vec![zero; cage.verts.len()] }
+    }
+
+    /// The winding number (0 or 1) of `x` as the signed count of the faces that the ray
+    /// `x + t e_x, t > 0` crosses, or `None` when a crossing is too close to call. Not inlined,
+    /// as [`Inside3::winding2`].
+    #[inline(never)]
+    fn ray_winding(&self, x: DVec3) -> Option<i32> {
+        let c = self.cage;
+        let x_margin = 1e-9 * c.diameter;
+        let area = |p: DVec3, q: DVec3| (q.y - p.y) * (x.z - p.z) - (q.z - p.z) * (x.y - p.y);
+        let mut count = 0;
+        for ((&[a, b, cc], bd), &(n, _)) in c.faces.iter().zip(&self.bounds).zip(&self.normals) {
+            if x.y < bd[0] || x.y > bd[1] || x.z < bd[2] || x.z > bd[3] || x.x > bd[4] {
+                continue;
+            }
+            let (pa, pb, pc) = (c.verts[a], c.verts[b], c.verts[cc]);
+            let d = [area(pa, pb), area(pb, pc), area(pc, pa)];
+            if d.iter().any(|v| v.abs() <= self.area_margin) {
+                return None;
+            }
+            if !(d.iter().all(|&v| v > 0.0) || d.iter().all(|&v| v < 0.0)) {
+                continue;
+            }
+            // n.x = d₀ + d₁ + d₂ ≠ 0 here: the plane's x above (y, z) of the point.
+            let hit = pa.x - (n.y * (x.y - pa.y) + n.z * (x.z - pa.z)) / n.x;
+            if (hit - x.x).abs() <= x_margin {
+                return None;
+            }
+            if hit > x.x {
+                count += if n.x > 0.0 { 1 } else { -1 };
+            }
+        }
+        Some(count)
+    }
+
+    /// Winding numbers of two points (the same point twice for an odd one out). Not inlined:
+    /// V8 runs a wasm function in its baseline tier until it returns, so a call per pair lets
+    /// the optimized code take over within the one long call of `check_points`.
+    #[inline(never)]
+    fn winding2(&mut self, x: [DVec3; 2]) -> [f64; 2] {
+        let c = self.cage;
+        let xs = [F2::new(x[0].x, x[1].x), F2::new(x[0].y, x[1].y), F2::new(x[0].z, x[1].z)];
+        for (r, v) in self.r.iter_mut().zip(&c.verts) {
+            let d = [F2::splat(v.x) - xs[0], F2::splat(v.y) - xs[1], F2::splat(v.z) - xs[2]];
+            *r = (d, (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt());
+        }
+        let dot = |a: &[F2; 3], b: &[F2; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let mut w = F2::splat(0.0);
+        for &[a, b, cc] in &c.faces {
+            let ((r0, l0), (r1, l1), (r2, l2)) = (self.r[a], self.r[b], self.r[cc]);
+            let cross = [r1[1] * r2[2] - r1[2] * r2[1], r1[2] * r2[0] - r1[0] * r2[2], r1[0] * r2[1] - r1[1] * r2[0]];
+            let det = dot(&r0, &cross);
+            let den = l0 * l1 * l2 + dot(&r0, &r1) * l2 + dot(&r1, &r2) * l0 + dot(&r2, &r0) * l1;
+            w += atan2(det, den) * 2.0;
+        }
+        w.lanes().map(|w| w / (4.0 * PI))
+    }
+
+    /// Is `x` farther than `1e-12 × diameter` from every face? (The expressions of
+    /// `Cage3::contains`, from one array per face.) Not inlined, as [`Inside3::winding2`].
+    #[inline(never)]
+    fn off_surface(&self, x: DVec3) -> bool {
+        let c = self.cage;
+        let eps = 1e-12 * c.diameter;
+        c.faces.iter().zip(&self.planes).all(|(f, &[ax, ay, az, nx, ny, nz, limit])| {
+            let n = DVec3::new(nx, ny, nz);
+            let pa = DVec3::new(ax, ay, az);
+            n.dot(x - pa).abs() > limit || point_triangle_distance(x, pa, c.verts[f[1]], c.verts[f[2]]) > eps
+        })
+    }
+
+    /// [`Cage3::contains`] of every point of a flat xyz array.
+    fn all(&mut self, points: &[f64]) -> Vec<bool> {
+        let xs: Vec<DVec3> = points.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
+        let mut out: Vec<bool> = Vec::with_capacity(xs.len());
+        // Points the rays leave undecided, for the solid angles.
+        let mut undecided = Vec::new();
+        for (i, &x) in xs.iter().enumerate() {
+            match x.is_finite().then(|| self.ray_winding(x)) {
+                None => out.push(false),
+                Some(Some(w)) => out.push(w > 0 && self.off_surface(x)),
+                Some(None) => {
+                    out.push(false);
+                    undecided.push(i);
+                }
+            }
+        }
+        for pair in undecided.chunks(2) {
+            let (i, j) = (pair[0], *pair.last().expect("a chunk is not empty"));
+            let w = self.winding2([xs[i], xs[j]]);
+            for (k, &at) in pair.iter().enumerate() {
+                out[at] = w[k] > 0.5 && self.off_surface(xs[at]);
+            }
+        }
+        out
+    }
+}
+
+/// The number types of the stored rows, whose all-zero bit pattern is 0.
+trait ZeroBits: Copy {}
+impl ZeroBits for f32 {}
+impl ZeroBits for f64 {}
+
+/// `len` zeros, or `None` when the memory cannot be had (instead of aborting). From the
+/// allocator's zeroed memory: fresh pages are zero already (in wasm too), so no pass writes the
+/// zeros before the rows are computed, which for the horse's 165 MB took about 80 ms.
+fn try_zeroed<T: ZeroBits>(len: usize) -> Option<Vec<T>> {
+    let layout = std::alloc::Layout::array::<T>(len).ok()?;
+    if layout.size() == 0 {
+        return Some(Vec::new());
+    }
+    // SAFETY: the layout has a non-zero size; zero bits are a valid T (ZeroBits); the pointer,
+    // when not null, comes from the global allocator with the layout of `len` T, which is what
+    // `Vec::from_raw_parts` requires for a length and capacity of `len`.
+    unsafe {
+        let p = std::alloc::alloc_zeroed(layout).cast::<T>();
+        (!p.is_null()).then(|| Vec::from_raw_parts(p, len, len))
+    }
 }
 
 /// Stores the coordinates of point `i` (vertex numbers `v`, face numbers `f`, in logical
@@ -153,21 +319,13 @@ impl Precompute {
         let pts = points[range.start * d..range.end * d].to_vec();
         check_points(cage, method, &pts, range.start)?;
         let len = count * layout.row_len();
-        let mut data = match options.precision {
-            Precision::F32 => Data::F32(Vec::new()),
-            Precision::F64 => Data::F64(Vec::new()),
+        let data = match options.precision {
+            Precision::F32 => try_zeroed(len).map(Data::F32),
+            Precision::F64 => try_zeroed(len).map(Data::F64),
         };
-        let reserve_failed = match &mut data {
-            Data::F32(v) => v.try_reserve_exact(len).is_err(),
-            Data::F64(v) => v.try_reserve_exact(len).is_err(),
-        };
-        if reserve_failed {
+        let Some(data) = data else {
             return Err(Error::MemoryLimit { estimate, limit: options.memory_limit.min(estimate.saturating_sub(1)) });
-        }
-        match &mut data {
-            Data::F32(v) => v.resize(len, 0.0),
-            Data::F64(v) => v.resize(len, 0.0),
-        }
+        };
         let vlen = layout.vertex_stride() * layout.vertices;
         let flen = layout.face_stride() * layout.faces;
         Ok(Precompute {
