@@ -44,11 +44,11 @@ export interface PrecomputeOptions {
   memoryLimit?: number;
   /** Compute only points `[start, end)` (a shard); point indices in errors stay global. */
   range?: [number, number];
-  /** Called with (done, total) points as the precompute advances (`compute` only). */
+  /** Called with (done, total) points as the precompute advances, after each chunk. */
   onProgress?: (done: number, total: number) => void;
   /** Aborting it cancels the precompute (`compute` only) with a `SomiglianaError` of code `cancelled`. */
   signal?: AbortSignal;
-  /** Points per step between progress reports. @default 512 */
+  /** Points per step between progress reports. @default 512 (`compute`), 1024 (`create`) */
   chunk?: number;
 }
 
@@ -169,14 +169,23 @@ export class CageDeformer {
     this.cageVertices = cage.vertexCount;
   }
 
-  /** Computes the coordinates of `points` (flat, `dim` per point) at once, synchronously. */
+  /**
+   * Computes the coordinates of `points` (flat, `dim` per point) at once, synchronously
+   * (`onProgress` is called between chunks; nothing else runs in between: in a worker, whose
+   * thread has nothing else to do, this spares the precompute a task switch per chunk).
+   */
   static create(cage: Cage, points: ArrayLike<number>, options: PrecomputeOptions = {}): CageDeformer {
     const C = 'CageDeformer.create';
     const job = startJob(cage, points, options, C);
+    const chunk = Math.max(1, options.chunk ?? 1024);
     try {
       // In chunks: V8 runs a wasm function in its baseline tier until it returns, so one
       // long call would never use the optimized code of the step loop.
-      while (guard(C, () => job.step(1024)) > 0);
+      for (;;) {
+        const left = guard(C, () => job.step(chunk));
+        options.onProgress?.(job.done, job.total);
+        if (left === 0) break;
+      }
       return new (ctor(this))(guard(C, () => job.finish()), options.method ?? 'somigliana', cage);
     } finally {
       job.free();

@@ -92,6 +92,23 @@ interface Shard {
   end: number;
 }
 
+function newWorker(): Worker {
+  return new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' });
+}
+
+/**
+ * Workers started by `DeformerPool.prestart`, their wasm core loaded or loading, not yet in a
+ * pool; `taken` settles the prestart's wait for a worker that a pool takes before it is ready.
+ */
+const idle: { worker: Worker; taken: () => void }[] = [];
+
+/** The wasm core as the workers take it: the given module, bytes or URL, else the library's, compiled once. */
+async function workerWasm(given: PoolOptions['wasm']): Promise<WebAssembly.Module | ArrayBuffer | string> {
+  if (given === undefined) return compileWasm();
+  if (given instanceof URL) return given.href;
+  return given;
+}
+
 /** Coordinates of a point set sharded over Web Workers. Call `dispose()` when done. */
 export class DeformerPool {
   readonly method: Method;
@@ -140,16 +157,18 @@ export class DeformerPool {
     const count = stored ? stored.length : Math.max(1, Math.min(Math.floor(want), Math.ceil(n / 64)));
     if (options.signal?.aborted) throw new SomiglianaError('cancelled', `${C}: computation cancelled`);
 
-    let wasm: WebAssembly.Module | ArrayBuffer | string;
-    if (options.wasm === undefined) wasm = await compileWasm();
-    else if (options.wasm instanceof URL) wasm = options.wasm.href;
-    else wasm = options.wasm;
+    const wasm = await workerWasm(options.wasm);
 
+    // Prestarted workers first (their module loaded and wasm instantiated already), new ones for the rest.
+    const taken = idle.splice(0, count).map((w) => {
+      w.taken();
+      return w.worker;
+    });
     const shards: Shard[] = [];
     for (let k = 0; k < count; k++) {
       const start = Math.floor((k * n) / count);
       const end = Math.floor(((k + 1) * n) / count);
-      shards.push({ worker: new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }), start, end });
+      shards.push({ worker: taken[k] ?? newWorker(), start, end });
     }
     const done = new Array<number>(count).fill(0);
     const terminate = (): void => shards.forEach((s) => s.worker.terminate());
@@ -215,6 +234,53 @@ export class DeformerPool {
     } catch (e) {
       terminate();
       throw e;
+    }
+  }
+
+  /**
+   * Starts `workers` workers ahead of the next `create` (default: as many as `create` would
+   * use, less those already waiting) and instantiates the wasm core in each, so that the next
+   * pool begins computing at once instead of after each worker's start-up (loading its module
+   * and instantiating the core: tens of milliseconds, while the others wait for the slowest).
+   * Resolves when they are ready. They wait idle (a few MB each) until a `create` takes them;
+   * `DeformerPool.releasePrestarted()` terminates those still waiting.
+   */
+  static async prestart(workers?: number, options: { wasm?: PoolOptions['wasm'] } = {}): Promise<void> {
+    const hw = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 4;
+    const want = Math.max(0, Math.floor(workers ?? Math.min(hw, 8)) - idle.length);
+    const wasm = await workerWasm(options.wasm);
+    await Promise.all(
+      Array.from({ length: want }, () => {
+        const w = newWorker();
+        return new Promise<void>((resolve, reject) => {
+          idle.push({ worker: w, taken: resolve });
+          const drop = (why: string): void => {
+            const at = idle.findIndex((x) => x.worker === w);
+            if (at >= 0) {
+              idle.splice(at, 1);
+              w.terminate();
+            }
+            reject(new SomiglianaError('worker-failed', `DeformerPool.prestart: a worker failed to start: ${why}`));
+          };
+          w.onerror = (ev) => {
+            ev.preventDefault();
+            drop(ev.message || 'script error');
+          };
+          w.onmessage = (ev: MessageEvent<WorkerReply>) => {
+            if (ev.data.type === 'loaded') resolve();
+            else if (ev.data.type === 'error') drop(ev.data.error.message);
+          };
+          w.postMessage({ type: 'load', wasm } satisfies WorkerRequest);
+        });
+      }),
+    );
+  }
+
+  /** Terminates the workers that `prestart` started and no pool has taken. */
+  static releasePrestarted(): void {
+    for (const w of idle.splice(0)) {
+      w.worker.terminate();
+      w.taken();
     }
   }
 

@@ -2,6 +2,8 @@
  * The Web Worker behind `DeformerPool` (pool.ts): one wasm instance, one shard of the points.
  *
  * Protocol (all messages are plain objects; typed arrays are copied or transferred):
+ * - `{ type: 'load', wasm }` (optional, before `start`: `DeformerPool.prestart`) instantiates
+ *   the wasm core ahead and answers `{ type: 'loaded' }`.
  * - `{ type: 'start', wasm, cagePositions, cageFaces, points, range, method, precision, memoryLimit, chunk }`
  *   loads the wasm core (`wasm`: a compiled `WebAssembly.Module`, bytes or a URL string),
  *   validates the cage and computes the coordinates of points `range` (global indices),
@@ -48,7 +50,12 @@ export interface WorkerDeform {
   params: DeformParams;
 }
 
-export type WorkerRequest = WorkerStart | WorkerDeform | { type: 'serialize'; id: number } | { type: 'dispose' };
+export type WorkerRequest =
+  | WorkerStart
+  | WorkerDeform
+  | { type: 'load'; wasm: WebAssembly.Module | ArrayBuffer | string }
+  | { type: 'serialize'; id: number }
+  | { type: 'dispose' };
 
 /** An error as it crosses the worker boundary. */
 export interface WorkerError {
@@ -58,6 +65,7 @@ export interface WorkerError {
 }
 
 export type WorkerReply =
+  | { type: 'loaded' }
   | { type: 'progress'; done: number; total: number }
   | { type: 'ready'; bytes: number; start: number; count: number }
   | { type: 'stored'; id: number; stored: Uint8Array }
@@ -81,15 +89,25 @@ function describe(e: unknown): WorkerError {
   return { name: 'Error', message: String(e) };
 }
 
+let loading: Promise<void> | null = null;
+
+/** Instantiates the wasm core once (a `load` and the `start` after it share the one instance). */
+function load(wasm: WorkerStart['wasm']): Promise<void> {
+  loading ??= init(wasm instanceof ArrayBuffer ? new Uint8Array(wasm) : wasm);
+  return loading;
+}
+
 async function start(m: WorkerStart): Promise<void> {
-  await init(m.wasm instanceof ArrayBuffer ? new Uint8Array(m.wasm) : m.wasm);
+  await load(m.wasm);
   cage = Cage.mesh(m.cagePositions, m.cageFaces);
   if (m.stored) {
     deformer = CageDeformer.fromBytes(cage, m.stored);
     scope.postMessage({ type: 'ready', bytes: deformer.bytes, start: deformer.start, count: deformer.count });
     return;
   }
-  deformer = await CageDeformer.compute(cage, m.points, {
+  // Synchronously: the pool cancels by terminating the worker, and nothing else reaches a
+  // worker before its `ready`, so yielding between chunks would only cost time.
+  deformer = CageDeformer.create(cage, m.points, {
     method: m.method,
     range: m.range,
     precision: m.precision,
@@ -108,7 +126,12 @@ function deform(m: WorkerDeform): void {
 
 scope.addEventListener('message', (ev) => {
   const m = ev.data;
-  if (m.type === 'start') {
+  if (m.type === 'load') {
+    load(m.wasm).then(
+      () => scope.postMessage({ type: 'loaded' }),
+      (e) => scope.postMessage({ type: 'error', error: describe(e) }),
+    );
+  } else if (m.type === 'start') {
     start(m).catch((e) => scope.postMessage({ type: 'error', error: describe(e) }));
   } else if (m.type === 'deform') {
     try {

@@ -62,11 +62,14 @@ const bench = {
 
   /**
    * Precompute in a pool of `workers` workers, from the call to the resolved pool (worker start,
-   * instantiation, compute, messages). `firstProgressMs`: when the first progress message came.
+   * instantiation, compute, messages; with `prestart`, workers started before the clock starts).
+   * `firstProgressMs`: when the first progress message came.
    */
-  async pool(id: string, workers: number, options: { method?: Method; chunk?: number } = {}): Promise<{ ms: number; bytes: number; workers: number; firstProgressMs: number }> {
+  async pool(id: string, workers: number, options: { method?: Method; chunk?: number; prestart?: boolean } = {}): Promise<{ ms: number; bytes: number; workers: number; firstProgressMs: number }> {
     const c = get(id);
     let first = -1;
+    // As a page that starts its workers ahead (DeformerPool.prestart, e.g. the editor at load).
+    if (options.prestart) await DeformerPool.prestart(workers);
     const t0 = performance.now();
     const pool = await DeformerPool.create({ positions: c.cagePositions, faces: c.cageFaces }, c.points, {
       method: options.method ?? 'somigliana',
