@@ -9,7 +9,9 @@ quaternion method in 3D), rotations as matrices (the engine uses quaternions), t
 half-angle tangents of the blend taken from the unblended rotation, the vertex-coordinate
 matrices T_i and the face terms K_k n_k recombined from the row, the double-layer
 weights normalized by their computed sum, and the 3D tangential stretches from the
-singular values of each face's gradient (the engine: ½√(‖F‖² + 2A/A⁰)). Run: python3 reference.py (numpy only).
+singular values of each face's gradient (the engine: ½√(‖F‖² + 2A/A⁰)), the force and
+torque balance of the stretch increment as an SVD projection (the engine: a pseudo-inverse
+of the constraints' Gram matrix). Run: python3 reference.py (numpy only).
 """
 import math
 import os
@@ -57,6 +59,23 @@ def balance(m, t, area):
     return m - t @ (gp @ f)
 
 
+def equilibrate(delta, normals, centroids, area):
+    """The closest increment to delta in the area-weighted norm with zero net force
+    Σ A δ n and zero net torque Σ A δ (c − c̄) × n (docs/math.md#point-rotations): the
+    orthogonal projection, in the coordinates √A δ, off the span of the √A-scaled constraint
+    columns, taken from their SVD (singular values below 1e-6 of the largest dropped)."""
+    x = centroids - (area[:, None] * centroids).sum(0) / area.sum()
+    if normals.shape[1] == 2:
+        torque = (x[:, 0] * normals[:, 1] - x[:, 1] * normals[:, 0])[:, None]
+    else:
+        torque = np.cross(x, normals)
+    c = np.sqrt(area)[:, None] * np.concatenate([normals, torque], 1)
+    u, sv, _ = np.linalg.svd(c, full_matrices=False)
+    u = u[:, sv > 1e-6 * sv.max()]
+    z = np.sqrt(area) * delta
+    return (z - u @ (u.T @ z)) / np.sqrt(area)
+
+
 def magnitude(eta, lam, nu, d):
     return 2 * (eta + nu / (1 - 2 * nu) * (eta + (d - 1) * lam))
 
@@ -96,7 +115,8 @@ def deform2(c):
     # Cayley coordinate of each blended vertex rotation relative to R: β tan(Δ/2).
     cv = np.array([beta * math.tan(wrap(angle(vn0[i], vn1[i]) - phi) / 2) for i in range(n)])
     # Normal stretches of the global variant (β = 0): s with the bulging factor; tangential
-    # stretches of the pose at β: β L/L⁰ + (1 − β) s; balanced along t = R n⁰.
+    # stretches of the pose at β: β L/L⁰ + (1 − β) s. Magnitudes: the global variant's,
+    # balanced along t = R n⁰, plus the increment of the tangential stretches, equilibrated.
     lam = np.full(n, s)
     L1 = np.array([np.linalg.norm(v1[j] - v1[i]) for i, j in edges])
     lam_t = beta * L1 / L0 + (1 - beta) * s
@@ -112,7 +132,8 @@ def deform2(c):
         sw = np.array([area([v1[i], v1[j], reg[j], reg[i]]) for i, j in edges])
         eta = lam * np.exp(sigma ** 2 * sw / a_reg)
     t = (R @ n0.T).T
-    mbar = balance(magnitude(eta, lam_t, nu, 2), t, L0)
+    mids = 0.5 * (v0 + np.roll(v0, -1, 0))
+    mbar = balance(magnitude(eta, lam, nu, 2), t, L0) + equilibrate(magnitude(eta, lam_t, nu, 2) - magnitude(eta, lam, nu, 2), n0, mids, L0)
     c1 = (1 - 2 * nu) / (4 * math.pi * (1 - nu))
     c2 = 2 / (4 * math.pi * (1 - nu))
     J = np.array([[0.0, -1.0], [1.0, 0.0]])
@@ -222,7 +243,7 @@ def deform3(c):
     else:
         raise SystemExit(f"{c['name']}: bulging {c['bulging']} is not implemented by this reference")
     t = (R @ n0.T).T
-    mbar = balance(magnitude(eta, lam_t, nu, 3), t, A0)
+    mbar = balance(magnitude(eta, lam, nu, 3), t, A0) + equilibrate(magnitude(eta, lam_t, nu, 3) - magnitude(eta, lam, nu, 3), n0, v0[F].mean(1), A0)
     c1 = (1 - 2 * nu) / (8 * math.pi * (1 - nu))
     c2 = 3 / (8 * math.pi * (1 - nu))
     out = []

@@ -4,8 +4,9 @@
 //! - β = 0 is the global variant bit for bit, and the mode is continuous in β there;
 //! - half turns give finite points; collapsed poses give finite points or a typed error;
 //! - the kernel equals the defining per-point formula evaluated from the stored row
-//!   (`recombine`, `face_kn`, the pose's vertex rotations, its tangential stretches and the
-//!   β = 0 normal stretches, balanced here by a least-squares solve of their own);
+//!   (`recombine`, `face_kn`, the pose's vertex rotations, and the magnitudes assembled here
+//!   from their definition: the global variant's balanced magnitudes plus the increment of
+//!   the tangential stretches, balanced in force and torque);
 //! - f32 storage stays within 2e-5 of the cage size of f64 storage;
 //! - the mode matters: on a bend it differs from the paper's scheme at β > 0.
 //!
@@ -22,7 +23,7 @@ use proptest::prelude::*;
 use somigliana_core::cage2::Cage2;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::coords::{somigliana2 as s2, somigliana3 as s3};
-use somigliana_core::deform::linalg::cayley_vector;
+use somigliana_core::deform::linalg::{cayley_vector, sym_pinv};
 use somigliana_core::deform::somigliana2::pose2;
 use somigliana_core::deform::somigliana3::pose3;
 use somigliana_core::deform::step7::Kernel;
@@ -240,37 +241,77 @@ fn beta_zero_is_the_global_variant_and_the_mode_is_continuous() {
     });
 }
 
-/// The point mode's magnitudes from their definition: `m_k = 2(η̄_k + ν/(1 − 2ν)(η̄_k +
-/// (d − 1)λ_k))` (λ of the pose at β, η̄ of the pose at β = 0), then the closest `m'` in the
-/// `w`-weighted norm with `Σ w_k m'_k t_k = 0`, here by the Lagrange system solved with a
-/// dense elimination (the engine: the eigen pseudo-inverse of step 6).
-fn point_magnitudes(lambda: &[f64], eta: &[f64], dirs: &[Vec<f64>], w: &[f64], nu: f64) -> Vec<f64> {
-    let d = dirs[0].len();
-    let m: Vec<f64> = (0..lambda.len()).map(|k| 2.0 * (eta[k] + nu / (1.0 - 2.0 * nu) * (eta[k] + (d - 1) as f64 * lambda[k]))).collect();
-    // m' = m − t_k·y with G y = f, G = Σ w t tᵀ, f = Σ w m t (G is regular on these cages).
-    let mut a = vec![vec![0.0; d + 1]; d];
-    for (k, t) in dirs.iter().enumerate() {
-        for i in 0..d {
-            for j in 0..d {
-                a[i][j] += w[k] * t[i] * t[j];
+/// The point mode's magnitudes from their definition (docs/math.md#point-rotations), for a
+/// cage given by its rest faces (unit normals `n`, centroids `cen`, sizes `w`): the global
+/// variant's balanced magnitudes `balanced` (the pose at β = 0, scale `s`, normal stretches
+/// `eta`) plus the increment of the tangential stretches `lambda` at β,
+/// `δ_k = m(η̄_k, λ_k) − m(η̄_k, s)`, made the closest one in the `w`-weighted norm with zero
+/// net force `Σ w δ n` and torque `Σ w δ (c − c̄) × n`; here with an unscaled arm (the
+/// engine: scaled by the RMS distance) and the library's pseudo-inverse.
+#[allow(clippy::too_many_arguments)]
+fn point_magnitudes(n: &[Vec<f64>], cen: &[Vec<f64>], w: &[f64], lambda: &[f64], eta: &[f64], balanced: &[f64], s: f64, nu: f64) -> Vec<f64> {
+    let d = n[0].len();
+    let nf = n.len();
+    let total: f64 = w.iter().sum();
+    let mean: Vec<f64> = (0..d).map(|i| (0..nf).map(|k| w[k] * cen[k][i]).sum::<f64>() / total).collect();
+    let mag = |e: f64, l: f64| 2.0 * (e + nu / (1.0 - 2.0 * nu) * (e + (d - 1) as f64 * l));
+    let delta: Vec<f64> = (0..nf).map(|k| mag(eta[k], lambda[k]) - mag(eta[k], s)).collect();
+    let cons: Vec<Vec<f64>> = (0..nf)
+        .map(|k| {
+            let x: Vec<f64> = (0..d).map(|i| cen[k][i] - mean[i]).collect();
+            let mut c = n[k].clone();
+            if d == 2 {
+                c.push(x[0] * n[k][1] - x[1] * n[k][0]);
+            } else {
+                c.extend([x[1] * n[k][2] - x[2] * n[k][1], x[2] * n[k][0] - x[0] * n[k][2], x[0] * n[k][1] - x[1] * n[k][0]]);
             }
-            a[i][d] += w[k] * m[k] * t[i];
+            c
+        })
+        .collect();
+    let nc = cons[0].len();
+    let mut gm = vec![vec![0.0; nc]; nc];
+    let mut f = vec![0.0; nc];
+    for k in 0..nf {
+        for i in 0..nc {
+            f[i] += w[k] * delta[k] * cons[k][i];
+            for j in 0..nc {
+                gm[i][j] += w[k] * cons[k][i] * cons[k][j];
+            }
         }
     }
-    for c in 0..d {
-        let piv = (c..d).max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs())).unwrap();
-        a.swap(c, piv);
-        for r in 0..d {
-            if r != c {
-                let f = a[r][c] / a[c][c];
-                for j in c..=d {
-                    a[r][j] -= f * a[c][j];
-                }
-            }
-        }
+    let y = pinv_solve(&gm, &f);
+    (0..nf).map(|k| balanced[k] + delta[k] - (0..nc).map(|i| cons[k][i] * y[i]).sum::<f64>()).collect()
+}
+
+/// `M⁺ r` for a symmetric `M` of size 3 or 6 by the library's pseudo-inverse.
+fn pinv_solve(m: &[Vec<f64>], r: &[f64]) -> Vec<f64> {
+    fn go<const N: usize>(m: &[Vec<f64>], r: &[f64]) -> Vec<f64> {
+        let a: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j]));
+        let p = sym_pinv(a);
+        (0..N).map(|i| (0..N).map(|j| p[i][j] * r[j]).sum()).collect()
     }
-    let y: Vec<f64> = (0..d).map(|i| a[i][d] / a[i][i]).collect();
-    (0..m.len()).map(|k| m[k] - (0..d).map(|i| dirs[k][i] * y[i]).sum::<f64>()).collect()
+    match m.len() {
+        3 => go::<3>(m, r),
+        6 => go::<6>(m, r),
+        n => panic!("no pseudo-inverse of size {n}"),
+    }
+}
+
+/// Rest unit normals and face centroids of a 3D cage.
+fn faces3(cage: &Cage3) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let v = &cage.verts;
+    let n = cage.normals_of(v).iter().map(|x| x.to_array().to_vec()).collect();
+    let cen = cage.faces.iter().map(|f| ((v[f[0]] + v[f[1]] + v[f[2]]) / 3.0).to_array().to_vec()).collect();
+    (n, cen)
+}
+
+/// Rest unit normals and edge midpoints of a 2D cage.
+fn faces2(cage: &Cage2) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let v = &cage.verts;
+    let nv = cage.len();
+    let n = cage.normals_of(v).iter().map(|x| x.to_array().to_vec()).collect();
+    let cen = (0..nv).map(|k| (0.5 * (v[k] + v[(k + 1) % nv])).to_array().to_vec()).collect();
+    (n, cen)
 }
 
 /// The kernel against the defining formula, evaluated per point from the stored row:
@@ -290,8 +331,8 @@ fn kernel_matches_the_per_point_formula_3d() {
         let global = pose3(&cage, &def, &Params { blend: 0.0, ..p });
         let (nv, nf) = (cage.len(), cage.faces.len());
         let n0 = cage.normals_of(&cage.verts);
-        let dirs: Vec<Vec<f64>> = global.direction.iter().map(|t| t.to_array().to_vec()).collect();
-        let mags = point_magnitudes(&pose.lambda, &global.eta, &dirs, &cage.areas_of(&cage.verts), nu);
+        let (fn0, fc) = faces3(&cage);
+        let mags = point_magnitudes(&fn0, &fc, &cage.areas_of(&cage.verts), &pose.lambda, &global.eta, &global.balanced, global.similarity.scale, nu);
         let r = pose.similarity.rotation;
         for i in 0..c.count {
             let row = c.row(i);
@@ -328,8 +369,8 @@ fn kernel_matches_the_per_point_formula_2d() {
         let global = pose2(&cage, &def, &Params { blend: 0.0, ..p });
         let nv = cage.len();
         let n0 = cage.normals_of(&cage.verts);
-        let dirs: Vec<Vec<f64>> = global.direction.iter().map(|t| t.to_array().to_vec()).collect();
-        let mags = point_magnitudes(&pose.lambda, &global.eta, &dirs, &cage.lengths_of(&cage.verts), nu);
+        let (fn0, fc) = faces2(&cage);
+        let mags = point_magnitudes(&fn0, &fc, &cage.lengths_of(&cage.verts), &pose.lambda, &global.eta, &global.balanced, global.similarity.scale, nu);
         let phi = pose.similarity.angle;
         for i in 0..c.count {
             let row = c.row(i);

@@ -9,9 +9,8 @@
 //!
 //! `x̃ = P [Σ_i T_i Pᵀ (ṽ_i − c) + Σ_k m̄_k K_k n⁰_k] + c`,
 //!
-//! `m̄_k` balanced magnitudes from the pose's tangential stretches `λ_k` (step 4 at β) and the
-//! global variant's normal stretches `η̄_k` (step 4 and bulging at β = 0), with no
-//! per-point solve (`Σ_i P T_i Pᵀ = I`). With `P = R S` and `y_i = Rᵀ(ṽ_i − c)`,
+//! `m̄_k` the global variant's balanced magnitudes plus the increment of the pose's tangential
+//! stretches `λ_k` (step 4 at β), balanced in force and torque, with no per-point solve (`Σ_i P T_i Pᵀ = I`). With `P = R S` and `y_i = Rᵀ(ṽ_i − c)`,
 //! `Σ_i T_i Sᵀ y_i = Σ_{a,b} S_ab Z_ab` with `Z_ab = Σ_i T_i e_b (y_i)_a`, which is linear in
 //! the stored row. So the coefficients are `d` face columns (the face coefficients of the β = 0
 //! form in R's frame, with the magnitudes `m̄_k`), `d(d−1)/2` Cayley columns (3D: 3, 2D: 1) and `d³` columns `Z_ab` over the
@@ -64,46 +63,82 @@ pub fn rotation_of_vector(c: DVec3) -> DMat3 {
     DMat3::from_quat(super::linalg::from_cayley_vector(c))
 }
 
-/// The point mode's magnitudes (docs/math.md#point-rotations): step 5 with the tangential
-/// stretches of `pose` (at β) and the normal stretches of `global` (at β = 0, with its
-/// bulging), balanced as in step 6 along the global variant's directions `R n⁰_k`.
+/// The point mode's magnitudes (docs/math.md#point-rotations): the global variant's balanced
+/// magnitudes (`global`, the pose at β = 0) plus the increment of the pose's tangential
+/// stretches `λ_k` at β, `δ_k = m(η̄_k, λ_k) − m(η̄_k, s)` with step 5's `m` and the global
+/// variant's normal stretches `η̄_k`, balanced in force and torque ([`balance_increment`]).
 pub fn point_magnitudes2(cage: &Cage2, pose: &Pose2, global: &Pose2, nu: f64) -> Vec<f64> {
-    let rest_len = cage.lengths_of(&cage.verts);
-    let m: Vec<f64> = (0..cage.len()).map(|k| 2.0 * (global.eta[k] + nu / (1.0 - 2.0 * nu) * (global.eta[k] + pose.lambda[k]))).collect();
-    let mut g = [[0.0; 2]; 2];
-    let mut f = DVec2::ZERO;
-    for (k, &t) in global.direction.iter().enumerate() {
-        let a = rest_len[k];
-        f += t * (a * m[k]);
-        g[0][0] += a * t.x * t.x;
-        g[0][1] += a * t.x * t.y;
-        g[1][1] += a * t.y * t.y;
-    }
-    g[1][0] = g[0][1];
-    let gi = sym_pinv(g);
-    let corr = DVec2::new(gi[0][0] * f.x + gi[0][1] * f.y, gi[1][0] * f.x + gi[1][1] * f.y);
-    global.direction.iter().zip(&m).map(|(t, mk)| mk - t.dot(corr)).collect()
+    let n = cage.len();
+    let len0 = cage.lengths_of(&cage.verts);
+    let n0 = cage.normals_of(&cage.verts);
+    let mid: Vec<[f64; 2]> = (0..n)
+        .map(|k| {
+            let (a, b) = cage.edge(k);
+            (0.5 * (cage.verts[a] + cage.verts[b])).to_array()
+        })
+        .collect();
+    let arms = arms(&mid, &len0);
+    let cons: Vec<[f64; 3]> = (0..n).map(|k| [n0[k].x, n0[k].y, arms[k][0] * n0[k].y - arms[k][1] * n0[k].x]).collect();
+    let delta = increments(2, &pose.lambda, &global.lambda, nu);
+    balance_increment(&cons, &len0, &delta, &global.balanced)
 }
 
-/// 3D [`point_magnitudes2`]: `m_k = 2(η̄_k + ν/(1 − 2ν)(η̄_k + 2λ_k))`, balanced.
+/// 3D [`point_magnitudes2`].
 pub fn point_magnitudes3(cage: &Cage3, pose: &Pose3, global: &Pose3, nu: f64) -> Vec<f64> {
     let a0 = cage.areas_of(&cage.verts);
-    let m: Vec<f64> = (0..cage.faces.len()).map(|k| 2.0 * (global.eta[k] + nu / (1.0 - 2.0 * nu) * (global.eta[k] + 2.0 * pose.lambda[k]))).collect();
-    let mut g = [[0.0; 3]; 3];
-    let mut f = DVec3::ZERO;
-    for (k, t) in global.direction.iter().enumerate() {
-        f += *t * (a0[k] * m[k]);
-        let ta = t.to_array();
-        for i in 0..3 {
-            for j in 0..3 {
-                g[i][j] += a0[k] * ta[i] * ta[j];
+    let n0 = cage.normals_of(&cage.verts);
+    let cen: Vec<[f64; 3]> = cage.faces.iter().map(|f| ((cage.verts[f[0]] + cage.verts[f[1]] + cage.verts[f[2]]) / 3.0).to_array()).collect();
+    let arms = arms(&cen, &a0);
+    let cons: Vec<[f64; 6]> = (0..a0.len())
+        .map(|k| {
+            let t = DVec3::from_array(arms[k]).cross(n0[k]);
+            [n0[k].x, n0[k].y, n0[k].z, t.x, t.y, t.z]
+        })
+        .collect();
+    let delta = increments(3, &pose.lambda, &global.lambda, nu);
+    balance_increment(&cons, &a0, &delta, &global.balanced)
+}
+
+/// `δ_k = m(η̄_k, λ_k) − m(η̄_k, λ̄_k) = 2(d − 1) ν/(1 − 2ν) (λ_k − λ̄_k)`, `λ̄_k = s` the global
+/// variant's tangential stretch (step 5 with 2μ = 2; η̄ cancels).
+fn increments(dim: usize, lambda: &[f64], global: &[f64], nu: f64) -> Vec<f64> {
+    let c = 2.0 * (dim - 1) as f64 * nu / (1.0 - 2.0 * nu);
+    lambda.iter().zip(global).map(|(l, g)| c * (l - g)).collect()
+}
+
+/// The face centroids' offsets from their `w`-weighted mean, over their weighted RMS length,
+/// so that the torque rows are of the force rows' order whatever the cage's size.
+fn arms<const D: usize>(cen: &[[f64; D]], w: &[f64]) -> Vec<[f64; D]> {
+    let total: f64 = w.iter().sum();
+    let mut mean = [0.0; D];
+    for (c, &wk) in cen.iter().zip(w) {
+        for i in 0..D {
+            mean[i] += wk * c[i] / total;
+        }
+    }
+    let spread = (cen.iter().zip(w).map(|(c, &wk)| wk * (0..D).map(|i| (c[i] - mean[i]).powi(2)).sum::<f64>()).sum::<f64>() / total).sqrt();
+    let scale = if spread > 0.0 { 1.0 / spread } else { 0.0 };
+    cen.iter().map(|c| std::array::from_fn(|i| (c[i] - mean[i]) * scale)).collect()
+}
+
+/// `m̄_k = m'_k + δ_k − C_k · G⁺ f` with `G = Σ w C Cᵀ`, `f = Σ w δ C`: the increment made the
+/// closest one in the `w`-weighted norm with `Σ_k w_k δ'_k C_k = 0` for the rows
+/// `C_k = (n⁰_k, x̂_k × n⁰_k)` (zero net force and torque), added to the global variant's
+/// balanced magnitudes `m'`.
+fn balance_increment<const K: usize>(cons: &[[f64; K]], w: &[f64], delta: &[f64], balanced: &[f64]) -> Vec<f64> {
+    let mut g = [[0.0; K]; K];
+    let mut f = [0.0; K];
+    for (k, c) in cons.iter().enumerate() {
+        for i in 0..K {
+            f[i] += w[k] * delta[k] * c[i];
+            for j in 0..K {
+                g[i][j] += w[k] * c[i] * c[j];
             }
         }
     }
     let gi = sym_pinv(g);
-    let fa = f.to_array();
-    let corr = DVec3::from_array([0, 1, 2].map(|i| gi[i][0] * fa[0] + gi[i][1] * fa[1] + gi[i][2] * fa[2]));
-    global.direction.iter().zip(&m).map(|(t, mk)| mk - t.dot(corr)).collect()
+    let y: [f64; K] = std::array::from_fn(|i| (0..K).map(|j| gi[i][j] * f[j]).sum());
+    (0..w.len()).map(|k| balanced[k] + delta[k] - (0..K).map(|i| cons[k][i] * y[i]).sum::<f64>()).collect()
 }
 
 impl PoseCoefficients {
