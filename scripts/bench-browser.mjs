@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench:browser [-- --json] [-- --quick] [-- --skip=gpu]`: the precompute in headless Chromium (the
+// `npm run bench:browser [-- --json] [-- --quick] [-- --rounds=N] [-- --skip=gpu,editor]`: the precompute in headless Chromium (the
 // system browser that tests/browser/find-browser.mjs finds, with tests/browser/chromium.mjs's
 // flags) beside the same wasm on the same points in Node, in one run: one worker of the
 // library's DeformerPool against Node's CageDeformer.create, the pool with every worker against
@@ -34,7 +34,7 @@
 // (its message as `<key>: { error }`) and the run goes on.
 import { spawn } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
-import { availableParallelism, cpus } from 'node:os';
+import { availableParallelism, cpus, loadavg } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -48,6 +48,7 @@ const say = (s) => !json && process.stdout.write(`${s}\n`);
 const skip = new Set(process.argv.filter((a) => a.startsWith('--skip=')).flatMap((a) => a.slice(7).split(',')));
 const SECTIONS = [{ key: 'gpu', file: join(root, 'scripts', 'bench-browser-gpu.mjs') }];
 const TARGETS = { chromiumOverNode: ['<=', 1.2], poolSpeedup: ['>=', 1.8], pairsPerSecond: ['>=', 8e6] };
+const EDITOR_TARGET = ['<=', 1.1]; // the editor's precompute over the pool's on the same model
 
 const target = (value, op, goal) => ((op === '<=' ? value <= goal : value >= goal) ? 'ok' : 'MISSED');
 const median = (xs) => {
@@ -121,8 +122,12 @@ const results = { machine: { node: process.version, cpus: cpus().length, paralle
 const page = await openPage();
 const hw = await page.evaluate(() => navigator.hardwareConcurrency);
 const workers = Math.max(2, Math.min(hw, 8));
-const rounds = quick ? 1 : 3;
+const rounds = Number(process.argv.find((a) => a.startsWith('--rounds='))?.slice(9) ?? (quick ? 1 : 3));
 say(`Chromium ${browser.version()} (headless), Node ${process.version}; ${cpus().length} CPUs; pool of ${workers} workers; ${rounds} round(s), Node and Chromium alternating`);
+// The speed-up needs the cores to itself: another process's load shows here (a steady load of
+// one core on two caps the pool of two near 1.3).
+results.machine.loadBefore = loadavg()[0];
+say(`load average before: ${results.machine.loadBefore.toFixed(2)} (1 min)`);
 
 for (const c of cases) {
   Object.assign(c, await page.evaluate(([id, u]) => window.__bench.load(id, u.mesh, u.cage), [c.id, c.urls]).then((r) => ({ points: r.points, cageVertices: r.vertices, cageFaces: r.faces })));
@@ -147,17 +152,27 @@ for (const c of cases) {
     const one = await page.evaluate((id) => window.__bench.pool(id, 1), c.id);
     const startAll = Math.max(...(await page.evaluate(([id, w]) => window.__bench.startup(id, w), [c.id, workers])));
     const all = await page.evaluate(([id, w]) => window.__bench.pool(id, w), [c.id, workers]);
-    perRound.push({ node, main, one: one.ms, all: all.ms, startOne, startAll, oneFirstProgressMs: one.firstProgressMs, allFirstProgressMs: all.firstProgressMs });
+    // Workers started ahead (DeformerPool.prestart, as the editor does at load and after each job).
+    const oneWarm = (await page.evaluate((id) => window.__bench.pool(id, 1, { prestart: true }), c.id)).ms;
+    const allWarm = (await page.evaluate(([id, w]) => window.__bench.pool(id, w, { prestart: true }), [c.id, workers])).ms;
+    perRound.push({ node, main, one: one.ms, all: all.ms, oneWarm, allWarm, startOne, startAll, oneFirstProgressMs: one.firstProgressMs, allFirstProgressMs: all.firstProgressMs });
   }
   cage.dispose();
   const best = (k) => Math.min(...perRound.map((x) => x[k]));
   const precompute = {
     chromiumOverNode: median(perRound.map((x) => x.one / x.node)),
-    poolSpeedup: median(perRound.map((x) => x.one / x.all)),
+    /** One prestarted worker over the prestarted pool (the editor's case); `poolSpeedupCold`: workers started by `create`. */
+    poolSpeedup: median(perRound.map((x) => x.oneWarm / x.allWarm)),
+    poolSpeedupCold: median(perRound.map((x) => x.one / x.all)),
     workers,
-    pairsPerSecond: pairs / (best('one') / 1e3),
+    /** Per core: one prestarted worker's precompute (compute and messages); `pairsPerSecondCold` with its start-up. */
+    pairsPerSecond: pairs / (best('oneWarm') / 1e3),
+    pairsPerSecondCold: pairs / (best('one') / 1e3),
     nodePairsPerSecond: pairs / (best('node') / 1e3),
-    ms: { node: best('node'), chromiumMain: best('main'), chromiumOneWorker: best('one'), chromiumPool: best('all'), startupOneWorker: best('startOne'), startupPool: best('startAll') },
+    ms: {
+      node: best('node'), chromiumMain: best('main'), chromiumOneWorker: best('one'), chromiumPool: best('all'),
+      chromiumOneWorkerPrestarted: best('oneWarm'), chromiumPoolPrestarted: best('allWarm'), startupOneWorker: best('startOne'), startupPool: best('startAll'),
+    },
     /** The same ratios with each worker's start-up (no points) taken off: what the compute itself gives. */
     lessStartup: {
       chromiumOverNode: median(perRound.map((x) => (x.one - x.startOne) / x.node)),
@@ -171,6 +186,8 @@ for (const c of cases) {
   say(`Chromium, page thread       ${precompute.ms.chromiumMain.toFixed(0).padStart(10)}`);
   say(`Chromium, pool of 1 worker  ${precompute.ms.chromiumOneWorker.toFixed(0).padStart(10)}`);
   say(`Chromium, pool of ${workers} workers ${precompute.ms.chromiumPool.toFixed(0).padStart(10)}`);
+  say(`Chromium, 1 worker prestarted ${precompute.ms.chromiumOneWorkerPrestarted.toFixed(0).padStart(7)}`);
+  say(`Chromium, ${workers} workers prestarted ${precompute.ms.chromiumPoolPrestarted.toFixed(0).padStart(6)}`);
   say(`worker start-up, no points: 1 worker ${precompute.ms.startupOneWorker.toFixed(0)} ms, ${workers} at once ${precompute.ms.startupPool.toFixed(0)} ms`);
   say('figure                 value       target     ');
   for (const [k, [op, goal]] of Object.entries(TARGETS)) {
@@ -178,10 +195,63 @@ for (const c of cases) {
     const shown = k === 'pairsPerSecond' ? v.toExponential(2) : v.toFixed(3);
     say(`${k.padEnd(20)} ${shown.padStart(9)}   ${op === '<=' ? '≤' : '≥'} ${String(k === 'pairsPerSecond' ? goal.toExponential(0) : goal).padEnd(6)} ${target(v, op, goal)}`);
   }
+  say(`workers started by create: poolSpeedupCold ${precompute.poolSpeedupCold.toFixed(3)}, pairsPerSecondCold ${precompute.pairsPerSecondCold.toExponential(2)}`);
   say(`less start-up: chromiumOverNode ${precompute.lessStartup.chromiumOverNode.toFixed(3)}, poolSpeedup ${precompute.lessStartup.poolSpeedup.toFixed(3)}`);
   say(`(Node: ${precompute.nodePairsPerSecond.toExponential(2)} pairs/s; ratios are medians of per-round ratios)`);
 }
 await page.close();
+
+// ---------------------------------------------------------------- the editor's precompute beside the pool's
+// The editor (index.html) computes a model's coordinates with a DeformerPool of prestarted
+// workers while it keeps drawing; with its frames light during the precompute (only the
+// progress bar moves) its figure should be the pool's on the bench page, which draws nothing.
+// Measured on the star (a model the editor lists; the horse needs an import), each round in a
+// fresh browser context (an empty IndexedDB, so that the editor computes instead of reading),
+// alternating with the bench page's prestarted pool on the same points.
+const star = cases.find((c) => c.id === 'star');
+if (star && !skip.has('editor')) try {
+  const editorRounds = [];
+  for (let r = 0; r < (quick ? 1 : rounds); r++) {
+    const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const ed = await ctx.newPage();
+    const errors = [];
+    ed.on('pageerror', (e) => errors.push(e.message));
+    await ed.goto(new URL('index.html', vite.url).href);
+    await ed.waitForFunction(() => window.__editor?.ready === true, null, { timeout: 120_000 }).catch((e) => {
+      throw new Error(`the editor did not load: ${errors.join('; ') || e.message}`);
+    });
+    // The start-up model's coordinates go to IndexedDB after its precompute (the workers
+    // serialize them, the page writes tens of MB): let that finish before the clock starts.
+    await ed.waitForFunction(() => window.__coordCache?.stored >= 1, null, { timeout: 20_000 }).catch(() => undefined);
+    await ed.evaluate(() => window.__editor.settled());
+    const model = ed.locator('.lil-controller').filter({ has: ed.locator('.lil-name', { hasText: /^model/ }) }).locator('select');
+    await model.selectOption({ label: 'star' });
+    await ed.waitForFunction(() => window.__editor.model === 'star' && Number.isFinite(window.__editor.precomputeMs('somigliana')), null, { timeout: 120_000 });
+    const editorMs = await ed.evaluate(() => window.__editor.precomputeMs('somigliana'));
+    const editorPoints = await ed.evaluate(() => window.__editor.meshPositions().length / 3);
+    await ctx.close();
+    const bp = await openPage();
+    await bp.evaluate(([id, u]) => window.__bench.load(id, u.mesh, u.cage), [star.id, star.urls]);
+    if (quick) await bp.evaluate(([id, n]) => window.__bench.truncate(id, n), [star.id, star.points]);
+    const poolMs = (await bp.evaluate(([id, w]) => window.__bench.pool(id, w, { prestart: true }), [star.id, workers])).ms;
+    await bp.close();
+    // Per point: the editor computes every mesh vertex, the bench page those inside the cage.
+    editorRounds.push({ editorMs, editorPoints, poolMs, poolPoints: star.points, ratio: editorMs / editorPoints / (poolMs / star.points) });
+  }
+  const editor = {
+    model: 'star',
+    editorOverPool: median(editorRounds.map((x) => x.ratio)),
+    target: EDITOR_TARGET,
+    ms: { editor: Math.min(...editorRounds.map((x) => x.editorMs)), pool: Math.min(...editorRounds.map((x) => x.poolMs)) },
+    rounds: editorRounds,
+  };
+  results.editor = editor;
+  say(`\neditor (index.html), star, ${editorRounds[0].editorPoints} points: precompute ${editor.ms.editor.toFixed(0)} ms; the bench page's prestarted pool of ${workers} on ${star.points} points ${editor.ms.pool.toFixed(0)} ms`);
+  say(`editorOverPool       ${editor.editorOverPool.toFixed(3).padStart(9)}   ≤ ${String(EDITOR_TARGET[1]).padEnd(6)} ${target(editor.editorOverPool, ...EDITOR_TARGET)}   (per point; median of ${editorRounds.length} round(s))`);
+} catch (e) {
+  say(`\neditor section failed: ${e.message}`);
+  results.editor = { error: e.message };
+}
 
 // ---------------------------------------------------------------- sections in other modules
 for (const s of SECTIONS) {
@@ -204,4 +274,6 @@ for (const s of SECTIONS) {
 
 await browser.close();
 stopVite();
+results.machine.loadAfter = loadavg()[0];
+say(`load average after: ${results.machine.loadAfter.toFixed(2)} (1 min; this run's own work included)`);
 if (json) process.stdout.write(`${JSON.stringify(results, null, 2)}\n`);

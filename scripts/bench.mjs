@@ -172,6 +172,8 @@ for (const c of cases) {
     deformOverStream: { value: median(dPairs.map((p) => p.d / p.st)), target: 2 },
     storedOverIdealBytes: { value: s.bytes / ideal, target: 1.1 },
   };
+  // Per core: (point, face) pairs of the Somigliana precompute per second in wasm, target ≥ 8 M.
+  const pairsPerSecond = { value: (N * F) / (median(wasmRounds.map((w) => w.somigliana)) / 1e3), best: (N * F) / (wasm.somigliana / 1e3), target: 8e6 };
   const spread = {
     wasmOverNativePrecompute: wasmRounds.map((w, i) => w.somigliana / nativeRounds[i].somigliana),
     deformOverStream: [Math.min(...dPairs.map((p) => p.d / p.st)), Math.max(...dPairs.map((p) => p.d / p.st))],
@@ -180,7 +182,7 @@ for (const c of cases) {
     name: c.name, points: N, cageVertices: V, cageFaces: F, rounds, pairs,
     precomputeMs: { wasm, native: nat }, precomputeRounds: { wasm: wasmRounds, native: nativeRounds },
     deformMs, deformLocalMs, streamMs, greenDeformMs, mvcDeformMs, native: nativeDeform,
-    storedBytes: s.bytes, ratios, spread,
+    storedBytes: s.bytes, ratios, spread, pairsPerSecond,
   };
   results.cases3d.push(row);
   say('method      wasm precompute ms   native ms   deform ms');
@@ -192,6 +194,7 @@ for (const c of cases) {
   say('ratio                                   value   target   spread');
   const fmt = (xs) => (xs ? xs.map((x) => x.toFixed(2)).join(' … ') : '');
   for (const [k, r] of Object.entries(ratios)) say(`${k.padEnd(38)} ${r.value.toFixed(3).padStart(6)}   ≤ ${String(r.target).padEnd(4)} ${r.value <= r.target ? 'ok    ' : 'MISSED'} ${fmt(k === 'deformOverStream' ? spread.deformOverStream : k === 'wasmOverNativePrecompute' ? spread.wasmOverNativePrecompute : null)}`);
+  say(`${'pairsPerSecond (wasm, Somigliana)'.padEnd(38)} ${(pairsPerSecond.value / 1e6).toFixed(2).padStart(5)}M   ≥ ${pairsPerSecond.target / 1e6}M   ${pairsPerSecond.value >= pairsPerSecond.target ? 'ok    ' : 'MISSED'} (median of ${rounds} rounds; best ${(pairsPerSecond.best / 1e6).toFixed(2)}M)`);
   for (const d of Object.values(deformers)) d.dispose();
   cage.dispose();
 }

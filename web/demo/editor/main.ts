@@ -53,6 +53,8 @@ interface EditorHooks {
   readonly gizmoHovered: boolean;
   /** The influence view's painted vertex and its weight per mesh point (null: not computed), once on screen. */
   influence(method?: Method): Promise<{ vertex: number; weights: number[] } | null>;
+  /** Wall time (ms) of the current model's precompute for `method` (default: the current one); NaN before it. */
+  precomputeMs(method?: Method): number;
 }
 
 declare global {
@@ -119,6 +121,7 @@ function hooks(editor: Editor): EditorHooks {
     get gizmoHovered() {
       return editor.gizmo.hovered;
     },
+    precomputeMs: (method) => editor.precompute.times.get(method ?? editor.method) ?? NaN,
     influence: async (method) => {
       const inf = editor.tools.influence;
       await inf.ready();

@@ -14,6 +14,19 @@ const coordCache = new CoordCache();
 
 export const METHOD_NAMES: Record<Method, string> = { somigliana: 'Somigliana', green: 'Green', mvc: 'mean value' };
 
+/** Resolves after two animation frames (the one asked for drawn), or after 200 ms in a hidden page. */
+function nextFrames(): Promise<void> {
+  return new Promise((resolve) => {
+    const timer = setTimeout(resolve, 200);
+    requestAnimationFrame(() =>
+      requestAnimationFrame(() => {
+        clearTimeout(timer);
+        resolve();
+      }),
+    );
+  });
+}
+
 export class Precompute {
   /** Counts the models: a job or a deformation started for an earlier one is dropped. */
   generation = 0;
@@ -39,6 +52,12 @@ export class Precompute {
   /** `changed` runs when a job ends (the page redraws). */
   constructor(private readonly changed: () => void) {
     ui.progressCancel.addEventListener('click', () => this.abort?.abort());
+    this.prestart();
+  }
+
+  /** Workers started ahead, so that the next precompute computes from its first millisecond. */
+  private prestart(): void {
+    DeformerPool.prestart().catch(() => undefined);
   }
 
   /** True while a precompute runs. */
@@ -109,17 +128,27 @@ export class Precompute {
       const abort = new AbortController();
       this.abort = abort;
       this.running++;
-      const t0 = performance.now();
       const n = model.mesh.positions.length / 3;
+      // Light while the workers compute: a progress message updates the bar (at most every
+      // 50 ms) and the status line's figure, and asks for no frame; the scene is drawn again
+      // when the job ends (`changed` in the finally below).
+      let shownAt = -Infinity;
       const show = (done: number): void => {
         this.current = { method, done, n };
-        this.changed();
+        const now = performance.now();
+        if (now - shownAt < 50 && done < n) return;
+        shownAt = now;
         ui.progressBar.value = done / n;
         ui.progressText.textContent = `${METHOD_NAMES[method]} coordinates: ${done.toLocaleString('en')} / ${n.toLocaleString('en')} points`;
       };
       show(0);
+      this.changed();
       ui.progress.hidden = false;
       try {
+        // The frame that shows a new model (its first draw uploads and compiles: in software
+        // WebGL a long task) is drawn before the workers take the cores, not while they compute.
+        await nextFrames();
+        const t0 = performance.now();
         // Through the IndexedDB store (coordcache.ts): a reload reads what was computed.
         const pool = await cachedPool(coordCache, { positions: model.rest, faces: model.cage.faces }, model.mesh.positions, {
           method,
@@ -142,6 +171,7 @@ export class Precompute {
         if (this.running === 0) ui.progress.hidden = true;
         this.jobs.delete(method);
         this.changed();
+        this.prestart();
       }
     };
     const p = this.queue.then(run, run);
