@@ -176,7 +176,9 @@ fn edge_integrals<T: Lane>(lp: T, lq: T, len: T, d2: T, rp: T, rq: T) -> [T; 5] 
 /// not lie on the closed triangle.
 #[inline]
 pub fn face_contribution(f: &FaceGeometry, x: DVec3) -> FaceContribution {
-    face_contribution_by(&Consts::new(f), [x.x, x.y, x.z], &mut NoEdgeCache)
+    let c = Consts::new(f);
+    let r = c.p.map(|p| CornerR::new(p, [x.x, x.y, x.z]));
+    face_contribution_by(&c, [&r[0], &r[1], &r[2]], &mut NoEdgeCache)
 }
 
 /// Where a face finds the integrals `[E10, E30, E11, E31, E32]` of its edges
@@ -253,6 +255,22 @@ struct EdgeConsts<T> {
     tt: Sym2<T>,
 }
 
+/// `r = v − x` from a cage vertex `v` to the point(s), and `|r|`: the same for every face at
+/// the vertex, so computed once per point and vertex.
+#[derive(Clone, Copy, Debug)]
+struct CornerR<T> {
+    r: [T; 3],
+    len: T,
+}
+
+impl<T: Lane> CornerR<T> {
+    #[inline(always)]
+    fn new(v: [T; 3], x: [T; 3]) -> CornerR<T> {
+        let r = [v[0] - x[0], v[1] - x[1], v[2] - x[2]];
+        CornerR { r, len: dot_t(&r, &r).sqrt() }
+    }
+}
+
 /// A face's point-independent numbers ([`FaceGeometry`] and what follows from it) in the
 /// lane type: for [`F2`] each is already in both lanes, so the hot loop multiplies vectors
 /// it loads instead of splatting scalars.
@@ -302,10 +320,9 @@ impl<T: Lane> Consts<T> {
 /// one point (`T = f64`) or two (`T = F2`; the same operations in the same order per lane).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // corner and edge indices are the mathematics' own
-fn face_contribution_by<T: Lane>(f: &Consts<T>, x: [T; 3], cache: &mut impl EdgeCache<T>) -> FaceContribution<T> {
-    let rel = |p: [T; 3]| [p[0] - x[0], p[1] - x[1], p[2] - x[2]];
-    let r = [rel(f.p[0]), rel(f.p[1]), rel(f.p[2])];
-    let rl = [dot_t(&r[0], &r[0]).sqrt(), dot_t(&r[1], &r[1]).sqrt(), dot_t(&r[2], &r[2]).sqrt()];
+fn face_contribution_by<T: Lane>(f: &Consts<T>, corners: [&CornerR<T>; 3], cache: &mut impl EdgeCache<T>) -> FaceContribution<T> {
+    let r = corners.map(|c| c.r);
+    let rl = corners.map(|c| c.len);
     let h = dot_t(&r[0], &f.n);
     // In-plane coordinates of the corners relative to the foot of x.
     let q = [
@@ -507,6 +524,11 @@ pub struct Prepared {
     /// the faces add their lanes without taking them apart.
     acc2: Vec<F2>,
     face2: Vec<F2>,
+    /// The cage's vertices, and per point and vertex `v − x`, `|v − x|`, in both lane types.
+    verts1: Vec<[f64; 3]>,
+    verts2: Vec<[F2; 3]>,
+    cr1: Vec<CornerR<f64>>,
+    cr2: Vec<CornerR<F2>>,
 }
 
 impl Prepared {
@@ -533,6 +555,10 @@ impl Prepared {
             memo: vec![[0.0; 5]; ids.len()],
             memo2: vec![[zero; 5]; ids.len()],
             acc2: vec![zero; VERTEX_STRIDE * verts.len()],
+            verts1: verts.iter().map(|v| [v.x, v.y, v.z]).collect(),
+            verts2: verts.iter().map(|v| [F2::splat(v.x), F2::splat(v.y), F2::splat(v.z)]).collect(),
+            cr1: vec![CornerR { r: [0.0; 3], len: 0.0 }; verts.len()],
+            cr2: vec![CornerR { r: [zero; 3], len: zero }; verts.len()],
             face2: vec![zero; FACE_STRIDE * faces.len()],
         }
     }
@@ -541,18 +567,24 @@ impl Prepared {
 /// The numbers of one point (`T = f64`) or two (`T = F2`) into `vert` and `face`
 /// (overwritten; `vert` may be shorter than the cage's vertices only if no face uses the rest).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // the two lane types' halves of `Prepared`, borrowed apart
 fn accumulate<T: Lane>(
     geoms: &[Consts<T>],
     face_edges: &[[FaceEdge; 3]],
     memo: &mut [[T; 5]],
+    verts: &[[T; 3]],
+    cr: &mut [CornerR<T>],
     faces: &[[usize; 3]],
     x: [T; 3],
     vert: &mut [T],
     face: &mut [T],
 ) {
     vert.fill(T::splat(0.0));
+    for (c, v) in cr.iter_mut().zip(verts) {
+        *c = CornerR::new(*v, x);
+    }
     for (k, ((fc, g), fe)) in faces.iter().zip(geoms).zip(face_edges).enumerate() {
-        let c = face_contribution_by(g, x, &mut FaceEdges { edges: fe, memo });
+        let c = face_contribution_by(g, [&cr[fc[0]], &cr[fc[1]], &cr[fc[2]]], &mut FaceEdges { edges: fe, memo });
         for j in 0..3 {
             let o = &mut vert[VERTEX_STRIDE * fc[j]..VERTEX_STRIDE * fc[j] + VERTEX_STRIDE];
             for (oi, ci) in o.iter_mut().zip(&c.corner[j]) {
@@ -578,7 +610,7 @@ pub fn somigliana3_point_with(
     assert_eq!(prep.geoms.len(), faces.len(), "prepared for another cage");
     assert_eq!(face_out.len(), FACE_STRIDE * faces.len(), "face_out length");
     assert!(vert_out.len().is_multiple_of(VERTEX_STRIDE), "vert_out length");
-    accumulate(&prep.geoms, &prep.face_edges, &mut prep.memo, faces, [x.x, x.y, x.z], vert_out, face_out);
+    accumulate(&prep.geoms, &prep.face_edges, &mut prep.memo, &prep.verts1, &mut prep.cr1, faces, [x.x, x.y, x.z], vert_out, face_out);
 }
 
 /// [`somigliana3_point_with`] for two points at once, one per lane of the arithmetic
@@ -618,7 +650,7 @@ pub fn somigliana3_points2_with(
 pub fn somigliana3_points2_lanes<'a>(prep: &'a mut Prepared, faces: &[[usize; 3]], x: [DVec3; 2]) -> (&'a [F2], &'a [F2]) {
     assert_eq!(prep.geoms.len(), faces.len(), "prepared for another cage");
     let xs = [F2::new(x[0].x, x[1].x), F2::new(x[0].y, x[1].y), F2::new(x[0].z, x[1].z)];
-    accumulate(&prep.geoms2, &prep.face_edges, &mut prep.memo2, faces, xs, &mut prep.acc2, &mut prep.face2);
+    accumulate(&prep.geoms2, &prep.face_edges, &mut prep.memo2, &prep.verts2, &mut prep.cr2, faces, xs, &mut prep.acc2, &mut prep.face2);
     (&prep.acc2, &prep.face2)
 }
 
