@@ -161,6 +161,8 @@ for (const c of cases) {
   const best = (k) => Math.min(...perRound.map((x) => x[k]));
   const precompute = {
     chromiumOverNode: median(perRound.map((x) => x.one / x.node)),
+    /** The same with the worker prestarted (its start-up before the clock, as in the editor). */
+    chromiumOverNodePrestarted: median(perRound.map((x) => x.oneWarm / x.node)),
     /** One prestarted worker over the prestarted pool (the editor's case); `poolSpeedupCold`: workers started by `create`. */
     poolSpeedup: median(perRound.map((x) => x.oneWarm / x.allWarm)),
     poolSpeedupCold: median(perRound.map((x) => x.one / x.all)),
@@ -195,6 +197,7 @@ for (const c of cases) {
     const shown = k === 'pairsPerSecond' ? v.toExponential(2) : v.toFixed(3);
     say(`${k.padEnd(20)} ${shown.padStart(9)}   ${op === '<=' ? '≤' : '≥'} ${String(k === 'pairsPerSecond' ? goal.toExponential(0) : goal).padEnd(6)} ${target(v, op, goal)}`);
   }
+  say(`prestarted worker: chromiumOverNodePrestarted ${precompute.chromiumOverNodePrestarted.toFixed(3)}`);
   say(`workers started by create: poolSpeedupCold ${precompute.poolSpeedupCold.toFixed(3)}, pairsPerSecondCold ${precompute.pairsPerSecondCold.toExponential(2)}`);
   say(`less start-up: chromiumOverNode ${precompute.lessStartup.chromiumOverNode.toFixed(3)}, poolSpeedup ${precompute.lessStartup.poolSpeedup.toFixed(3)}`);
   say(`(Node: ${precompute.nodePairsPerSecond.toExponential(2)} pairs/s; ratios are medians of per-round ratios)`);
