@@ -240,6 +240,11 @@ describe('3D points and parameters', () => {
     expectError(() => d.deform(CUBE, { sigma: -1 }), P, 'invalid-parameter', /parameter sigma = -1 is out of range/);
     expectError(() => d.deform(CUBE, { sigma: Infinity }), P, 'invalid-parameter', /parameter sigma/);
     expectError(() => d.deform(CUBE, { bulging: 'puff' as never }), P, 'bad-argument', /unknown bulging mode 'puff'/);
+    // Each message names the method the caller called, not the step inside it that refused.
+    expectError(() => d.deform(CUBE, { nu: 0.5 }), P, 'invalid-parameter', /^CageDeformer\.deform: /);
+    expectError(() => d.deformF64(CUBE, { bulging: 'puff' as never }), P, 'bad-argument', /^CageDeformer\.deformF64: /);
+    expectError(() => d.frame(CUBE, { blend: 2 }), P, 'invalid-parameter', /^CageDeformer\.frame: /);
+    expectError(() => d.deformF64(CUBE.slice(0, 21)), CageError, 'vertex-count-mismatch', /^CageDeformer\.deformF64: /);
     expectError(() => d.deform(CUBE.slice(0, 21)), CageError, 'vertex-count-mismatch', /deformed cage has 7 vertices; the rest cage has 8/);
     expectError(() => d.deform([...CUBE, 1, 1, 1]), CageError, 'vertex-count-mismatch', /deformed cage has 9 vertices; the rest cage has 8/);
     expectError(() => d.deform(CUBE.slice(0, 23)), CageError, 'bad-length', /3D cage positions has length 23/);

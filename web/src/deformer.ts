@@ -280,7 +280,11 @@ export class CageDeformer {
 
   /** The coefficients of one pose of the deformed cage (flat, rest vertex order), to apply to several deformers. Dispose it. */
   frame(deformedCage: ArrayLike<number>, params: DeformParams = {}): DeformFrame {
-    const C = 'CageDeformer.frame';
+    return this.frameFor('CageDeformer.frame', deformedCage, params);
+  }
+
+  /** `frame`, with errors naming `C`, the method the caller called. */
+  private frameFor(C: string, deformedCage: ArrayLike<number>, params: DeformParams): DeformFrame {
     const raw = this.live(C);
     const p = { ...DEFAULT_PARAMS, ...params };
     const b = bulgingCode(p.bulging, C);
@@ -293,7 +297,7 @@ export class CageDeformer {
     const C = 'CageDeformer.deform';
     const raw = this.live(C);
     const result = out ?? new Float32Array(this.count * this.dim);
-    this.withFrame(deformedCage, params, (f) => guard(C, () => raw.apply(f, result)));
+    this.withFrame(C, deformedCage, params, (f) => guard(C, () => raw.apply(f, result)));
     return result;
   }
 
@@ -302,17 +306,17 @@ export class CageDeformer {
     const C = 'CageDeformer.deformF64';
     const raw = this.live(C);
     const result = out ?? new Float64Array(this.count * this.dim);
-    this.withFrame(deformedCage, params, (f) => guard(C, () => raw.applyF64(f, result)));
+    this.withFrame(C, deformedCage, params, (f) => guard(C, () => raw.applyF64(f, result)));
     return result;
   }
 
-  private withFrame(cage: ArrayLike<number> | DeformFrame, params: DeformParams, f: (frame: RawFrame) => void): void {
+  private withFrame(C: string, cage: ArrayLike<number> | DeformFrame, params: DeformParams, f: (frame: RawFrame) => void): void {
     if (cage instanceof DeformFrame) {
-      if (!cage.raw) throw new SomiglianaError('disposed', 'CageDeformer.deform: the DeformFrame was disposed');
+      if (!cage.raw) throw new SomiglianaError('disposed', `${C}: the DeformFrame was disposed`);
       f(cage.raw);
       return;
     }
-    const frame = this.frame(cage, params);
+    const frame = this.frameFor(C, cage, params);
     try {
       f(frame.raw!);
     } finally {
