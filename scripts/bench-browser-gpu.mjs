@@ -16,13 +16,13 @@
 // is printed beside its figure with the adapter's name; on a software adapter (SwiftShader,
 // llvmpipe, WARP, or one WebGPU reports as a fallback adapter) the speed targets are marked as
 // not applying, since its figures only prove the path.
-import { readFileSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { CHROMIUM_ARGS } from '../tests/browser/chromium.mjs';
 import { ensureBrowser } from '../tests/browser/find-browser.mjs';
+import { benchCases, serveCases, startVite } from './bench-cases.mjs';
 
 const TARGETS = { horseBlend05Ms: ['<=', 2], millionBlend0Ms: ['<=', 10], maxDeviation: ['<=', 1e-5] };
 
@@ -36,12 +36,7 @@ export async function benchBrowser(ctx) {
   const browser = await chromium.launch({ executablePath: ensureBrowser(), args: [...CHROMIUM_ARGS, '--enable-unsafe-webgpu'], headless: true });
   try {
     const context = await browser.newContext();
-    await context.route('**/bench-data/**', (route) => {
-      const m = /\/bench-data\/([a-z0-9-]+)\/(mesh|cage|pose)\.obj$/.exec(new URL(route.request().url()).pathname);
-      const c = m && cases.find((x) => x.id === m[1]);
-      if (!c) return route.fulfill({ status: 404, body: 'no such case file' });
-      return route.fulfill({ status: 200, contentType: 'text/plain', body: readFileSync(c.files[m[2]], 'utf8') });
-    });
+    await ctx.serveCases(context);
     const page = await context.newPage();
     await page.goto(new URL('models/MODELS.md', baseUrl).href);
     const found = await page.evaluate(async () => {
@@ -97,37 +92,17 @@ export async function benchBrowser(ctx) {
 
 // ---------------------------------------------------------------- standalone
 if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
-  const { spawn } = await import('node:child_process');
-  const { existsSync } = await import('node:fs');
   const root = join(dirname(fileURLToPath(import.meta.url)), '..');
   const json = process.argv.includes('--json');
   const quick = process.argv.includes('--quick');
   const say = (s) => !json && process.stdout.write(`${s}\n`);
-  const cases = [];
-  const horse = join(root, '..', 'shared', 'data', 'horse');
-  if (existsSync(join(horse, 'horse.obj'))) {
-    cases.push({ id: 'horse', files: { mesh: join(horse, 'horse.obj'), cage: join(horse, 'bounding_meshb.obj'), pose: join(horse, 'deformed_bounding_mesh1b.obj') } });
-  } else say('(../shared/data/horse not found: the horse case is skipped)');
-  const models = join(root, 'public', 'models');
-  cases.push({ id: 'star', files: { mesh: join(models, 'star.obj'), cage: join(models, 'star.cage.obj'), pose: join(models, 'star.pose-bend.obj') } });
-  for (const c of cases) c.urls = { mesh: `/bench-data/${c.id}/mesh.obj`, cage: `/bench-data/${c.id}/cage.obj`, pose: `/bench-data/${c.id}/pose.obj` };
-  const args = ['--config', 'tests/browser/vite.config.mjs', '--port', '0', '--strictPort', '--host', '127.0.0.1'];
-  const vite = spawn(join(root, 'node_modules', '.bin', 'vite'), args, { cwd: root, env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' }, stdio: ['ignore', 'pipe', 'pipe'] });
-  const stop = () => vite.kill('SIGTERM');
+  const cases = benchCases(root, say);
+  const vite = await startVite(root);
+  const stop = () => vite.child.kill('SIGTERM');
   process.on('exit', stop);
-  const baseUrl = await new Promise((resolve, reject) => {
-    let text = '';
-    const look = (chunk) => {
-      text += chunk;
-      const m = /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/.exec(text);
-      if (m) resolve(m[1]);
-    };
-    vite.stdout.on('data', look);
-    vite.stderr.on('data', look);
-    vite.on('exit', (code) => reject(new Error(`vite exited (${code}):\n${text}`)));
-  });
+  const baseUrl = vite.url;
   try {
-    const r = await benchBrowser({ root, quick, json, say, baseUrl, cases });
+    const r = await benchBrowser({ root, quick, json, say, baseUrl, cases, serveCases: (c) => serveCases(c, cases) });
     if (json) process.stdout.write(`${JSON.stringify({ adapter: r.summary.adapter, software: r.summary.software, speedTargetsApply: r.summary.speedTargetsApply, cases: r.summary.cases ?? [], targets: TARGETS }, null, 2)}\n`);
   } finally {
     stop();

@@ -22,6 +22,8 @@
 //   openPage(path = 'bench.html')  a new Page on that path of the vite server, in a context
 //             where /bench-data/<id>/{mesh,cage,pose}.obj serve each case's files; for the bench
 //             page it resolves once `window.__bench` is ready. Close it when done.
+//   serveCases(context)  serves the case files under /bench-data/ (as openPage's context does)
+//             to a browser context of the section's own (e.g. a browser launched with other flags)
 //   baseUrl   the vite server's URL (ends with '/'): every page of web/demo, and web/src modules
 //             at /@fs/<absolute path> (vite's file serving is allowed for the whole repository)
 //   lib       the library built for Node (dist/src/index.js), initialised
@@ -32,7 +34,6 @@
 // and stores the result: `cases[id]` (an object per case id) as `<key>` in that case's entry of
 // the JSON's `cases`, `summary` as `<key>` at the top level. `--skip=<key>[,<key>]` leaves sections out. A section that throws is reported
 // (its message as `<key>: { error }`) and the run goes on.
-import { spawn } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg } from 'node:os';
 import { dirname, join } from 'node:path';
@@ -40,6 +41,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { CHROMIUM_ARGS } from '../tests/browser/chromium.mjs';
 import { ensureBrowser } from '../tests/browser/find-browser.mjs';
+import { benchCases, serveCases, startVite } from './bench-cases.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const json = process.argv.includes('--json');
@@ -59,50 +61,15 @@ const median = (xs) => {
 const lib = await import(pathToFileURL(join(root, 'dist', 'src', 'index.js')).href);
 await lib.init();
 
-// ---------------------------------------------------------------- cases
-const cases = [];
-const horse = join(root, '..', 'shared', 'data', 'horse');
-if (existsSync(join(horse, 'horse.obj'))) {
-  cases.push({ id: 'horse', name: 'horse (shared/data)', files: { mesh: join(horse, 'horse.obj'), cage: join(horse, 'bounding_meshb.obj'), pose: join(horse, 'deformed_bounding_mesh1b.obj') } });
-} else {
-  say('(../shared/data/horse not found: the horse case is skipped)');
-}
-const models = join(root, 'public', 'models');
-cases.push({ id: 'star', name: 'star (public/models)', files: { mesh: join(models, 'star.obj'), cage: join(models, 'star.cage.obj'), pose: join(models, 'star.pose-bend.obj') } });
-for (const c of cases) c.urls = { mesh: `/bench-data/${c.id}/mesh.obj`, cage: `/bench-data/${c.id}/cage.obj`, pose: `/bench-data/${c.id}/pose.obj` };
+// ---------------------------------------------------------------- cases, server and browser
+const cases = benchCases(root, say);
 
-// ---------------------------------------------------------------- server and browser
-function startVite() {
-  const args = ['--config', 'tests/browser/vite.config.mjs', '--port', '0', '--strictPort', '--bypass-lock', '--host', '127.0.0.1'];
-  const child = spawn(join(root, 'node_modules', '.bin', 'vite'), args, { cwd: root, env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' }, stdio: ['ignore', 'pipe', 'pipe'] });
-  return new Promise((resolve, reject) => {
-    let out = '';
-    const timer = setTimeout(() => reject(new Error(`vite did not start in 60 s:\n${out}`)), 60_000);
-    const look = (chunk) => {
-      out += chunk;
-      const m = /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
-      if (m) {
-        clearTimeout(timer);
-        resolve({ child, url: m[1] });
-      }
-    };
-    child.stdout.on('data', look);
-    child.stderr.on('data', look);
-    child.on('exit', (code) => reject(new Error(`vite exited (${code}):\n${out}`)));
-  });
-}
-
-const vite = await startVite();
+const vite = await startVite(root);
 const stopVite = () => vite.child.kill('SIGTERM');
 process.on('exit', stopVite);
 const browser = await chromium.launch({ executablePath: ensureBrowser(), args: CHROMIUM_ARGS, headless: true });
 const context = await browser.newContext();
-await context.route('**/bench-data/**', (route) => {
-  const m = /\/bench-data\/([a-z0-9-]+)\/(mesh|cage|pose)\.obj$/.exec(new URL(route.request().url()).pathname);
-  const c = m && cases.find((x) => x.id === m[1]);
-  if (!c) return route.fulfill({ status: 404, body: 'no such case file' });
-  return route.fulfill({ status: 200, contentType: 'text/plain', body: readFileSync(c.files[m[2]], 'utf8') });
-});
+await serveCases(context, cases);
 
 async function openPage(path = 'bench.html') {
   const page = await context.newPage();
@@ -261,7 +228,7 @@ for (const s of SECTIONS) {
   if (!existsSync(s.file) || skip.has(s.key)) continue;
   try {
     const mod = await import(pathToFileURL(s.file).href);
-    const ctx = { root, quick, json, say, browser, openPage, baseUrl: vite.url, lib, cases: cases.map((c) => ({ ...c })), target };
+    const ctx = { root, quick, json, say, browser, openPage, serveCases: (c) => serveCases(c, cases), baseUrl: vite.url, lib, cases: cases.map((c) => ({ ...c })), target };
     const out = (await mod.benchBrowser(ctx)) ?? {};
     const key = out.key ?? s.key;
     for (const [id, v] of Object.entries(out.cases ?? {})) {
