@@ -66,7 +66,7 @@ pub fn rotation_of_vector(c: DVec3) -> DMat3 {
 /// The point mode's magnitudes (docs/math.md#point-rotations): the global variant's balanced
 /// magnitudes (`global`, the pose at β = 0) plus the increment of the pose's tangential
 /// stretches `λ_k` at β, `δ_k = m(η̄_k, λ_k) − m(η̄_k, s)` with step 5's `m` and the global
-/// variant's normal stretches `η̄_k`, balanced in force and torque ([`balance_increment`]).
+/// variant's normal stretches `η̄_k`, balanced in force and torque (`balance_increment`).
 pub fn point_magnitudes2(cage: &Cage2, pose: &Pose2, global: &Pose2, nu: f64) -> Vec<f64> {
     let n = cage.len();
     let len0 = cage.lengths_of(&cage.verts);
