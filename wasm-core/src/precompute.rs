@@ -230,9 +230,10 @@ trait ZeroBits: Copy {}
 impl ZeroBits for f32 {}
 impl ZeroBits for f64 {}
 
-/// `len` zeros, or `None` when the memory cannot be had (instead of aborting). From the
-/// allocator's zeroed memory: fresh pages are zero already (in wasm too), so no pass writes the
-/// zeros before the rows are computed, which for the horse's 165 MB took about 80 ms.
+/// `len` zeros, or `None` when the memory cannot be had (instead of aborting). In wasm, only the
+/// part of the block that lies below the memory's size before the call is written with zeros:
+/// the rest comes from `memory.grow`, whose pages are zero by definition, so the rows are the
+/// first to touch them (the allocator's `alloc_zeroed` writes the whole block there).
 fn try_zeroed<T: ZeroBits>(len: usize) -> Option<Vec<T>> {
     let layout = std::alloc::Layout::array::<T>(len).ok()?;
     if layout.size() == 0 {
@@ -240,8 +241,23 @@ fn try_zeroed<T: ZeroBits>(len: usize) -> Option<Vec<T>> {
     }
     // SAFETY: the layout has a non-zero size; zero bits are a valid T (ZeroBits); the pointer,
     // when not null, comes from the global allocator with the layout of `len` T, which is what
-    // `Vec::from_raw_parts` requires for a length and capacity of `len`.
+    // `Vec::from_raw_parts` requires for a length and capacity of `len`. In wasm every byte of
+    // the block is zero before the Vec exists: those below `grown_from` are written here, those
+    // above it were added by the `memory.grow` of this allocation (zero-filled, and nothing
+    // else runs between the allocation and this write: the module is single-threaded).
     unsafe {
+        #[cfg(target_arch = "wasm32")]
+        let p = {
+            let grown_from = core::arch::wasm32::memory_size(0) * 65536;
+            let p = std::alloc::alloc(layout);
+            if !p.is_null() {
+                let start = p as usize;
+                let stale = grown_from.saturating_sub(start).min(layout.size());
+                std::ptr::write_bytes(p, 0, stale);
+            }
+            p.cast::<T>()
+        };
+        #[cfg(not(target_arch = "wasm32"))]
         let p = std::alloc::alloc_zeroed(layout).cast::<T>();
         (!p.is_null()).then(|| Vec::from_raw_parts(p, len, len))
     }
