@@ -9,9 +9,11 @@ quaternion method in 3D), rotations as matrices (the engine uses quaternions), t
 half-angle tangents of the blend taken from the unblended rotation, the vertex-coordinate
 matrices T_i and the face terms K_k n_k recombined from the row, the double-layer
 weights normalized by their computed sum, and the 3D tangential stretches from the
-singular values of each face's gradient (the engine: ½√(‖F‖² + 2A/A⁰)), the force and
-torque balance of the stretch increment as an SVD projection (the engine: a pseudo-inverse
-of the constraints' Gram matrix). Run: python3 reference.py (numpy only).
+singular values of each face's gradient (the engine: ½√(‖F‖² + 2A/A⁰)), the stretch field
+as one least-squares solve for its level and slope on the raw centroids (the engine: the
+weighted mean, then the slope on centred and scaled centroids by a pseudo-inverse), the force
+and torque balance of the stretch increment as an SVD projection (the engine: a
+pseudo-inverse of the constraints' Gram matrix). Run: python3 reference.py (numpy only).
 """
 import math
 import os
@@ -76,6 +78,19 @@ def equilibrate(delta, normals, centroids, area):
     return (z - u @ (u.T @ z)) / np.sqrt(area)
 
 
+def stretch_field(lam, centroids, area):
+    """The stretch linear in position, a + g·c, closest to the tangential stretches lam at the
+    face centroids in the area-weighted least squares (docs/math.md#point-rotations).
+    Returns its weighted mean over the faces and each face's variation from it, limited to
+    the range of lam's own variations from their weighted mean."""
+    design = np.concatenate([np.ones((len(lam), 1)), centroids], 1) * np.sqrt(area)[:, None]
+    coef = np.linalg.lstsq(design, lam * np.sqrt(area), rcond=None)[0]
+    fitted = coef[0] + centroids @ coef[1:]
+    level = (area * fitted).sum() / area.sum()
+    mean = (area * lam).sum() / area.sum()
+    return mean, np.clip(fitted - level, (lam - mean).min(), (lam - mean).max())
+
+
 def magnitude(eta, lam, nu, d):
     return 2 * (eta + nu / (1 - 2 * nu) * (eta + (d - 1) * lam))
 
@@ -115,8 +130,9 @@ def deform2(c):
     # Cayley coordinate of each blended vertex rotation relative to R: β tan(Δ/2).
     cv = np.array([beta * math.tan(wrap(angle(vn0[i], vn1[i]) - phi) / 2) for i in range(n)])
     # Normal stretches of the global variant (β = 0): s with the bulging factor; tangential
-    # stretches of the pose at β: β L/L⁰ + (1 − β) s. Magnitudes: the global variant's,
-    # balanced along t = R n⁰, plus the increment of the tangential stretches, equilibrated.
+    # stretches of the pose at β: β L/L⁰ + (1 − β) s, and their stretch field. Magnitudes:
+    # the global variant's, balanced along t = R n⁰, plus the increment of the stretch
+    # field (its variation added to η̄, its mean for λ), equilibrated.
     lam = np.full(n, s)
     L1 = np.array([np.linalg.norm(v1[j] - v1[i]) for i, j in edges])
     lam_t = beta * L1 / L0 + (1 - beta) * s
@@ -133,7 +149,9 @@ def deform2(c):
         eta = lam * np.exp(sigma ** 2 * sw / a_reg)
     t = (R @ n0.T).T
     mids = 0.5 * (v0 + np.roll(v0, -1, 0))
-    mbar = balance(magnitude(eta, lam, nu, 2), t, L0) + equilibrate(magnitude(eta, lam_t, nu, 2) - magnitude(eta, lam, nu, 2), n0, mids, L0)
+    mean, var = stretch_field(lam_t, mids, L0)
+    delta = magnitude(eta + var, np.full(n, mean), nu, 2) - magnitude(eta, lam, nu, 2)
+    mbar = balance(magnitude(eta, lam, nu, 2), t, L0) + equilibrate(delta, n0, mids, L0)
     c1 = (1 - 2 * nu) / (4 * math.pi * (1 - nu))
     c2 = 2 / (4 * math.pi * (1 - nu))
     J = np.array([[0.0, -1.0], [1.0, 0.0]])
@@ -243,7 +261,9 @@ def deform3(c):
     else:
         raise SystemExit(f"{c['name']}: bulging {c['bulging']} is not implemented by this reference")
     t = (R @ n0.T).T
-    mbar = balance(magnitude(eta, lam, nu, 3), t, A0) + equilibrate(magnitude(eta, lam_t, nu, 3) - magnitude(eta, lam, nu, 3), n0, v0[F].mean(1), A0)
+    mean, var = stretch_field(lam_t, v0[F].mean(1), A0)
+    delta = magnitude(eta + var, np.full(len(F), mean), nu, 3) - magnitude(eta, lam, nu, 3)
+    mbar = balance(magnitude(eta, lam, nu, 3), t, A0) + equilibrate(delta, n0, v0[F].mean(1), A0)
     c1 = (1 - 2 * nu) / (8 * math.pi * (1 - nu))
     c2 = 3 / (8 * math.pi * (1 - nu))
     out = []

@@ -6,7 +6,9 @@
 //! - the kernel equals the defining per-point formula evaluated from the stored row
 //!   (`recombine`, `face_kn`, the pose's vertex rotations, and the magnitudes assembled here
 //!   from their definition: the global variant's balanced magnitudes plus the increment of
-//!   the tangential stretches, balanced in force and torque);
+//!   the pose's stretch field, balanced in force and torque);
+//! - the magnitudes stay bounded by the range of the pose's own stretches on random cages
+//!   under large random poses;
 //! - f32 storage stays within 2e-5 of the cage size of f64 storage;
 //! - the mode matters: on a bend it differs from the paper's scheme at β > 0.
 //!
@@ -244,10 +246,13 @@ fn beta_zero_is_the_global_variant_and_the_mode_is_continuous() {
 /// The point mode's magnitudes from their definition (docs/math.md#point-rotations), for a
 /// cage given by its rest faces (unit normals `n`, centroids `cen`, sizes `w`): the global
 /// variant's balanced magnitudes `balanced` (the pose at β = 0, scale `s`, normal stretches
-/// `eta`) plus the increment of the tangential stretches `lambda` at β,
-/// `δ_k = m(η̄_k, λ_k) − m(η̄_k, s)`, made the closest one in the `w`-weighted norm with zero
-/// net force `Σ w δ n` and torque `Σ w δ (c − c̄) × n`; here with an unscaled arm (the
-/// engine: scaled by the RMS distance) and the library's pseudo-inverse.
+/// `eta`) plus the increment of the stretch field, the `w`-weighted least-squares fit
+/// `λ̄ + g · (c − c̄)` to the tangential stretches `lambda` at β, whose variation `v_k` (limited
+/// to the range of `λ_j − λ̄`) is added to the normal stretch and whose mean `λ̄` replaces the
+/// tangential one: `δ_k = m(η̄_k + v_k, λ̄) − m(η̄_k, s)`, made the closest one in the
+/// `w`-weighted norm with zero net force `Σ w δ n` and torque `Σ w δ (c − c̄) × n`; here with
+/// unscaled centroid offsets (the engine: scaled by their RMS distance) and the library's
+/// pseudo-inverse.
 #[allow(clippy::too_many_arguments)]
 fn point_magnitudes(n: &[Vec<f64>], cen: &[Vec<f64>], w: &[f64], lambda: &[f64], eta: &[f64], balanced: &[f64], s: f64, nu: f64) -> Vec<f64> {
     let d = n[0].len();
@@ -255,7 +260,15 @@ fn point_magnitudes(n: &[Vec<f64>], cen: &[Vec<f64>], w: &[f64], lambda: &[f64],
     let total: f64 = w.iter().sum();
     let mean: Vec<f64> = (0..d).map(|i| (0..nf).map(|k| w[k] * cen[k][i]).sum::<f64>() / total).collect();
     let mag = |e: f64, l: f64| 2.0 * (e + nu / (1.0 - 2.0 * nu) * (e + (d - 1) as f64 * l));
-    let delta: Vec<f64> = (0..nf).map(|k| mag(eta[k], lambda[k]) - mag(eta[k], s)).collect();
+    let lbar = (0..nf).map(|k| w[k] * lambda[k]).sum::<f64>() / total;
+    let offs: Vec<Vec<f64>> = (0..nf).map(|k| (0..d).map(|i| cen[k][i] - mean[i]).collect()).collect();
+    let sm: Vec<Vec<f64>> = (0..d).map(|i| (0..d).map(|j| (0..nf).map(|k| w[k] * offs[k][i] * offs[k][j]).sum()).collect()).collect();
+    let rhs: Vec<f64> = (0..d).map(|i| (0..nf).map(|k| w[k] * (lambda[k] - lbar) * offs[k][i]).sum()).collect();
+    let g = pinv_solve(&sm, &rhs);
+    let lo = (0..nf).map(|k| lambda[k] - lbar).fold(0.0f64, f64::min);
+    let hi = (0..nf).map(|k| lambda[k] - lbar).fold(0.0f64, f64::max);
+    let var: Vec<f64> = offs.iter().map(|x| (0..d).map(|i| g[i] * x[i]).sum::<f64>().clamp(lo, hi)).collect();
+    let delta: Vec<f64> = (0..nf).map(|k| mag(eta[k] + var[k], lbar) - mag(eta[k], s)).collect();
     let cons: Vec<Vec<f64>> = (0..nf)
         .map(|k| {
             let x: Vec<f64> = (0..d).map(|i| cen[k][i] - mean[i]).collect();
@@ -283,7 +296,7 @@ fn point_magnitudes(n: &[Vec<f64>], cen: &[Vec<f64>], w: &[f64], lambda: &[f64],
     (0..nf).map(|k| balanced[k] + delta[k] - (0..nc).map(|i| cons[k][i] * y[i]).sum::<f64>()).collect()
 }
 
-/// `M⁺ r` for a symmetric `M` of size 3 or 6 by the library's pseudo-inverse.
+/// `M⁺ r` for a symmetric `M` of size 2, 3 or 6 by the library's pseudo-inverse.
 fn pinv_solve(m: &[Vec<f64>], r: &[f64]) -> Vec<f64> {
     fn go<const N: usize>(m: &[Vec<f64>], r: &[f64]) -> Vec<f64> {
         let a: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j]));
@@ -291,6 +304,7 @@ fn pinv_solve(m: &[Vec<f64>], r: &[f64]) -> Vec<f64> {
         (0..N).map(|i| (0..N).map(|j| p[i][j] * r[j]).sum()).collect()
     }
     match m.len() {
+        2 => go::<2>(m, r),
         3 => go::<3>(m, r),
         6 => go::<6>(m, r),
         n => panic!("no pseudo-inverse of size {n}"),
@@ -456,6 +470,66 @@ fn f32_storage_matches_f64_storage() {
                 prop_assert!(worst <= 2e-5 * cage.diameter, "{name} {p:?}: f32 deviates by {worst:e}");
             }
         }
+        Ok(())
+    });
+}
+
+/// The increment over the global variant's magnitudes, `δ' = m̄ − m'`, is an equilibrium
+/// projection (an orthogonal one in the `w`-weighted norm) of `δ_k = 2 [(1 + c) v_k +
+/// c (d − 1)(λ̄ − s)]`, and each stretch variation `v_k` lies in the range of the pose's own
+/// `λ_j − λ̄`; so `‖δ'‖_w ≤ √(Σ w) · 2 [(1 + c) max_j |λ_j − λ̄| + c (d − 1) |λ̄ − s|]`, on any
+/// cage and under any pose. (A strain fit of the normal stretches without that limit broke
+/// this by three orders of magnitude on random polygons.)
+fn within_the_stretch_bound(w: &[f64], lambda: &[f64], s: f64, nu: f64, dim: usize, mags: &[f64], global: &[f64]) -> Result<(), String> {
+    let total: f64 = w.iter().sum();
+    let lbar = w.iter().zip(lambda).map(|(a, l)| a * l).sum::<f64>() / total;
+    let spread = lambda.iter().fold(0.0f64, |m, l| m.max((l - lbar).abs()));
+    let c = nu / (1.0 - 2.0 * nu);
+    let bound = total.sqrt() * 2.0 * ((1.0 + c) * spread + c * (dim - 1) as f64 * (lbar - s).abs());
+    let norm = w.iter().zip(mags.iter().zip(global)).map(|(a, (m, g))| a * (m - g) * (m - g)).sum::<f64>().sqrt();
+    if norm <= bound * (1.0 + 1e-9) + 1e-12 * total.sqrt() * global.iter().fold(0.0f64, |m, g| m.max(g.abs())) {
+        Ok(())
+    } else {
+        Err(format!("increment norm {norm:e} above the bound {bound:e}"))
+    }
+}
+
+#[test]
+fn magnitudes_stay_within_the_range_of_the_pose_stretches() {
+    use somigliana_core::deform::corotation::{point_magnitudes2, point_magnitudes3, stretch_field};
+    let input = (cage2(), jitter(2 * 16, 0.6), cage3(), jitter(3 * 64, 0.3), 0.05f64..1.0, 0.0f64..0.45);
+    check("point rotations: magnitudes bounded by the pose's stretches", 48, input, |((n2, c2), j2, (n3, c3), j3, blend, nu)| {
+        for (bulging, sigma) in [(Bulging::None, 0.0), (Bulging::SolidAngle, 1.0), (Bulging::SweptVolume, 1.5)] {
+            let p = Params { nu, blend, bulging, sigma, rotations: Rotations::Point };
+            let def2 = pose_of2(&c2, &j2);
+            let (pose, global) = (pose2(&c2, &def2, &p), pose2(&c2, &def2, &Params { blend: 0.0, ..p }));
+            let mags = point_magnitudes2(&c2, &pose, &global, nu);
+            prop_assert!(mags.iter().all(|m| m.is_finite()), "{n2}: finite magnitudes");
+            within_the_stretch_bound(&c2.lengths_of(&c2.verts), &pose.lambda, global.similarity.scale, nu, 2, &mags, &global.balanced).map_err(|e| TestCaseError::fail(format!("{n2} {p:?}: {e}")))?;
+            let def3 = pose_of3(&c3, &j3);
+            let (pose, global) = (pose3(&c3, &def3, &p), pose3(&c3, &def3, &Params { blend: 0.0, ..p }));
+            let mags = point_magnitudes3(&c3, &pose, &global, nu);
+            prop_assert!(mags.iter().all(|m| m.is_finite()), "{n3}: finite magnitudes");
+            within_the_stretch_bound(&c3.areas_of(&c3.verts), &pose.lambda, global.similarity.scale, nu, 3, &mags, &global.balanced).map_err(|e| TestCaseError::fail(format!("{n3} {p:?}: {e}")))?;
+        }
+        // The stretch field itself (given centroid offsets of zero weighted mean, as the
+        // engine's): it reproduces stretches linear in position exactly, and
+        // keeps every variation within the range of the data's (random data, where a plain
+        // least-squares fit overshoots now and then).
+        let (fn0, fc) = faces2(&c2);
+        let w = c2.lengths_of(&c2.verts);
+        let total: f64 = w.iter().sum();
+        let centre = [0, 1].map(|i| fc.iter().zip(&w).map(|(c, a)| a * c[i]).sum::<f64>() / total);
+        let arms: Vec<[f64; 2]> = fc.iter().map(|c| [c[0] - centre[0], c[1] - centre[1]]).collect();
+        let linear: Vec<f64> = arms.iter().map(|a| 1.0 + 0.3 * a[0] - 0.2 * a[1]).collect();
+        let (mean, var) = stretch_field(&arms, &w, &linear);
+        for k in 0..arms.len() {
+            prop_assert!((mean + var[k] - linear[k]).abs() < 1e-9, "{n2}: face {k}: the field of linear data gives {} for {}", mean + var[k], linear[k]);
+        }
+        let random: Vec<f64> = (0..fn0.len()).map(|k| 1.0 + j2[k % j2.len()]).collect();
+        let (mean, var) = stretch_field(&arms, &w, &random);
+        let (lo, hi) = random.iter().fold((f64::MAX, f64::MIN), |(a, b), l| (a.min(l - mean), b.max(l - mean)));
+        prop_assert!(var.iter().all(|v| *v >= lo - 1e-15 && *v <= hi + 1e-15), "{n2}: a variation outside [{lo}, {hi}]: {var:?}");
         Ok(())
     });
 }

@@ -9,8 +9,10 @@
 //!
 //! `x̃ = P [Σ_i T_i Pᵀ (ṽ_i − c) + Σ_k m̄_k K_k n⁰_k] + c`,
 //!
-//! `m̄_k` the global variant's balanced magnitudes plus the increment of the pose's tangential
-//! stretches `λ_k` (step 4 at β), balanced in force and torque, with no per-point solve (`Σ_i P T_i Pᵀ = I`). With `P = R S` and `y_i = Rᵀ(ṽ_i − c)`,
+//! `m̄_k` the global variant's balanced magnitudes plus the increment of the pose's stretch
+//! field (the stretch linear in position fitted to the tangential stretches `λ_k` of step 4
+//! at β: its mean along every face, its variation across the faces as normal stretch),
+//! balanced in force and torque, with no per-point solve (`Σ_i P T_i Pᵀ = I`). With `P = R S` and `y_i = Rᵀ(ṽ_i − c)`,
 //! `Σ_i T_i Sᵀ y_i = Σ_{a,b} S_ab Z_ab` with `Z_ab = Σ_i T_i e_b (y_i)_a`, which is linear in
 //! the stored row. So the coefficients are `d` face columns (the face coefficients of the β = 0
 //! form in R's frame, with the magnitudes `m̄_k`), `d(d−1)/2` Cayley columns (3D: 3, 2D: 1) and `d³` columns `Z_ab` over the
@@ -64,9 +66,11 @@ pub fn rotation_of_vector(c: DVec3) -> DMat3 {
 }
 
 /// The point mode's magnitudes (docs/math.md#point-rotations): the global variant's balanced
-/// magnitudes (`global`, the pose at β = 0) plus the increment of the pose's tangential
-/// stretches `λ_k` at β, `δ_k = m(η̄_k, λ_k) − m(η̄_k, s)` with step 5's `m` and the global
-/// variant's normal stretches `η̄_k`, balanced in force and torque (`balance_increment`).
+/// magnitudes (`global`, the pose at β = 0) plus the increment of the stretches read from
+/// the pose's stretch field (`stretch_field`): every face's tangential stretch becomes the
+/// mean `λ̄` and its normal stretch gains the field's variation `v_k`, so
+/// `δ_k = m(η̄_k + v_k, λ̄) − m(η̄_k, s)` with step 5's `m` and the global variant's normal
+/// stretches `η̄_k`, balanced in force and torque (`balance_increment`).
 pub fn point_magnitudes2(cage: &Cage2, pose: &Pose2, global: &Pose2, nu: f64) -> Vec<f64> {
     let n = cage.len();
     let len0 = cage.lengths_of(&cage.verts);
@@ -79,7 +83,7 @@ pub fn point_magnitudes2(cage: &Cage2, pose: &Pose2, global: &Pose2, nu: f64) ->
         .collect();
     let arms = arms(&mid, &len0);
     let cons: Vec<[f64; 3]> = (0..n).map(|k| [n0[k].x, n0[k].y, arms[k][0] * n0[k].y - arms[k][1] * n0[k].x]).collect();
-    let delta = increments(2, &pose.lambda, &global.lambda, nu);
+    let delta = increments(2, &arms, &len0, &pose.lambda, &global.lambda, nu);
     balance_increment(&cons, &len0, &delta, &global.balanced)
 }
 
@@ -95,15 +99,48 @@ pub fn point_magnitudes3(cage: &Cage3, pose: &Pose3, global: &Pose3, nu: f64) ->
             [n0[k].x, n0[k].y, n0[k].z, t.x, t.y, t.z]
         })
         .collect();
-    let delta = increments(3, &pose.lambda, &global.lambda, nu);
+    let delta = increments(3, &arms, &a0, &pose.lambda, &global.lambda, nu);
     balance_increment(&cons, &a0, &delta, &global.balanced)
 }
 
-/// `δ_k = m(η̄_k, λ_k) − m(η̄_k, λ̄_k) = 2(d − 1) ν/(1 − 2ν) (λ_k − λ̄_k)`, `λ̄_k = s` the global
-/// variant's tangential stretch (step 5 with 2μ = 2; η̄ cancels).
-fn increments(dim: usize, lambda: &[f64], global: &[f64], nu: f64) -> Vec<f64> {
-    let c = 2.0 * (dim - 1) as f64 * nu / (1.0 - 2.0 * nu);
-    lambda.iter().zip(global).map(|(l, g)| c * (l - g)).collect()
+/// The pose's stretch field: the stretch linear in position, `λ̄ + g · x̂`, closest in the
+/// `w`-weighted least squares to the faces' tangential stretches `λ_k` at their centred and
+/// scaled centroids `x̂_k` (`arms`, whose `w`-weighted mean is zero, so the level is the
+/// weighted mean `λ̄` and `g = S⁺ Σ_k w_k (λ_k − λ̄) x̂_k` with `S = Σ_k w_k x̂_k x̂_kᵀ`).
+/// Returns `λ̄` and each face's variation `g · x̂_k`, limited to the range of the data's own
+/// variations `λ_j − λ̄` (which contains 0), so that no face's stretch leaves the range of
+/// stretches the pose shows, whatever the cage.
+pub fn stretch_field<const D: usize>(arms: &[[f64; D]], w: &[f64], lambda: &[f64]) -> (f64, Vec<f64>) {
+    let total: f64 = w.iter().sum();
+    let mean = lambda.iter().zip(w).map(|(l, wk)| wk * l).sum::<f64>() / total;
+    let mut s = [[0.0; D]; D];
+    let mut r = [0.0; D];
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    for (k, x) in arms.iter().enumerate() {
+        let dev = lambda[k] - mean;
+        lo = lo.min(dev);
+        hi = hi.max(dev);
+        for i in 0..D {
+            r[i] += w[k] * dev * x[i];
+            for j in 0..D {
+                s[i][j] += w[k] * x[i] * x[j];
+            }
+        }
+    }
+    let si = sym_pinv(s);
+    let g: [f64; D] = std::array::from_fn(|i| (0..D).map(|j| si[i][j] * r[j]).sum());
+    let var = arms.iter().map(|x| (0..D).map(|i| g[i] * x[i]).sum::<f64>().max(lo).min(hi)).collect();
+    (mean, var)
+}
+
+/// `δ_k = m(η̄_k + v_k, λ̄) − m(η̄_k, λ^g_k) = 2 [(1 + c) v_k + c (d − 1)(λ̄ − λ^g_k)]`,
+/// `c = ν/(1 − 2ν)`, with the stretch field's mean `λ̄` and variations `v_k` of the pose's
+/// tangential stretches `lambda` and the global variant's tangential stretches
+/// `λ^g_k = s` (step 5 with 2μ = 2; η̄ cancels).
+fn increments<const D: usize>(dim: usize, arms: &[[f64; D]], w: &[f64], lambda: &[f64], global: &[f64], nu: f64) -> Vec<f64> {
+    let c = nu / (1.0 - 2.0 * nu);
+    let (mean, var) = stretch_field(arms, w, lambda);
+    var.iter().zip(global).map(|(v, g)| 2.0 * ((1.0 + c) * v + c * (dim - 1) as f64 * (mean - g))).collect()
 }
 
 /// The face centroids' offsets from their `w`-weighted mean, over their weighted RMS length,
