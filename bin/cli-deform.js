@@ -6,7 +6,7 @@
 import { existsSync, mkdirSync, statSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
 import { basename, dirname, join } from 'node:path';
-import { Worker } from 'node:worker_threads';
+import { MessageChannel, Worker, receiveMessageOnPort } from 'node:worker_threads';
 import { UsageError, cageFrom, libraryCage, number, readObj, reorder, size, whole } from './cli-common.js';
 import { chunkEngine } from './cli-engine.js';
 import { BufferedWriter, MeshWriter, scanMesh } from './cli-obj.js';
@@ -139,25 +139,44 @@ function outsideMessage(cage, points, dim, start, end) {
 }
 
 /**
- * Worker threads started before the mesh is read, so that they are ready when it is; `handlers`
- * ({ message(worker, m), fail(error) }) are set once their chunks are given out, and a failure
- * before that is kept in `early`.
+ * Worker threads started first thing, so that their Node start and library import overlap the
+ * wasm compile and the reading of the inputs here; `setup` then hands them the compiled module
+ * and the cage. Each sends its results through a port of its own, which this thread can also
+ * read while it is busy (`receive`, during the mesh read). `handlers` ({ message(worker, m),
+ * fail(error) }) are set once chunks are given out, and a failure before that is kept in `early`.
  */
 class Pool {
-  constructor(count, data) {
+  constructor(count, libUrl) {
     this.handlers = null;
     this.early = null;
     this.closed = false;
     this.stopped = new Set();
     this.workers = Array.from({ length: count }, () => {
-      const w = new Worker(new URL('./cli-worker.js', import.meta.url), { workerData: data });
-      w.on('message', (m) => this.handlers?.message(w, m));
+      const w = new Worker(new URL('./cli-worker.js', import.meta.url), { workerData: { lib: libUrl } });
       w.on('error', (e) => this.fail(new Error(`a worker thread failed: ${e.message}`)));
       w.on('exit', (code) => {
         if (!this.closed && !this.stopped.has(w) && code !== 0) this.fail(new Error(`a worker thread stopped (exit code ${code})`));
       });
       return w;
     });
+    this.ports = new Map();
+  }
+
+  /** Gives every worker the wasm module, the chunk engine's spec (cli-engine.js) and its result port. */
+  setup(module, spec) {
+    for (const w of this.workers) {
+      const { port1, port2 } = new MessageChannel();
+      port1.on('message', (m) => this.handlers?.message(w, m));
+      this.ports.set(w, port1);
+      w.postMessage({ setup: { module, spec, results: port2 } }, [port2]);
+    }
+  }
+
+  /** Hands the results that have arrived to `handlers` now (this thread being busy). */
+  receive() {
+    for (const [w, port] of this.ports) {
+      for (let m = receiveMessageOnPort(port); m; m = receiveMessageOnPort(port)) this.handlers?.message(w, m.message);
+    }
   }
 
   fail(e) {
@@ -169,6 +188,8 @@ class Pool {
   retire(keep) {
     for (const w of this.workers.slice(keep)) {
       this.stopped.add(w);
+      this.ports.get(w)?.close();
+      this.ports.delete(w);
       w.terminate();
     }
     this.workers = this.workers.slice(0, keep);
@@ -176,6 +197,7 @@ class Pool {
 
   close() {
     this.closed = true;
+    for (const port of this.ports.values()) port.close();
     for (const w of this.workers) w.terminate();
   }
 }
@@ -184,8 +206,20 @@ class Pool {
 export async function runDeform(o, lib, libUrl, codes) {
   // Milliseconds since the process started, at the end of each phase (in --json).
   const at = { started: performance.now() };
+  // This thread computes chunks too: N threads are N − 1 workers and this one.
+  const pool = o.threads > 1 ? new Pool(o.threads - 1, libUrl) : null;
+  try {
+    await deform(o, lib, codes, pool, at);
+  } finally {
+    pool?.close();
+  }
+}
+
+/** `runDeform` with the workers `pool` (or null) started and the phase times `at`. */
+async function deform(o, lib, codes, pool, at) {
   const module = await lib.compileWasm();
-  await lib.init(module);
+  // initSync: the library's async init takes some 30 ms longer in Node for the same instance.
+  lib.initSync(module);
   at.wasm = performance.now();
   const cageObj = readObj(lib, o.cage);
   const c = cageFrom(lib, cageObj, o.cage);
@@ -199,7 +233,6 @@ export async function runDeform(o, lib, libUrl, codes) {
     return reorder(lib.objPositions(d, dim), c.order, dim);
   });
   const cage = libraryCage(lib, c, o.cage);
-  let pool = null;
   try {
     for (const w of cage.warnings) process.stderr.write(`somigliana: warning: ${o.cage}: ${w}\n`);
     const params = { nu: o.nu, blend: o.blend, bulging: o.bulging, sigma: o.sigma, rotations: o.rotations };
@@ -209,12 +242,37 @@ export async function runDeform(o, lib, libUrl, codes) {
       throw new Error(`the coordinates would need about ${size(perPoint)} even one point at a time but the memory limit is ${size(limit)}; raise --memory-limit`);
     }
     const spec = { dim, cage: { positions: c.positions, faces: c.faces }, method: o.method, precision: o.precision, params, poses, unity: Boolean(o.json) };
-    // The workers start while the mesh is read (a small mesh may need fewer: the rest stop unused).
+    // The workers set up while the mesh is read (a small mesh may need fewer: the rest stop unused).
     const most = Math.max(1, Math.min(o.threads, Math.floor(limit / perPoint)));
-    if (most > 1) pool = new Pool(most, { lib: libUrl, module, spec });
+    if (pool) {
+      pool.retire(most - 1);
+      if (most > 1) pool.setup(module, spec);
+      else {
+        pool.close();
+        pool = null;
+      }
+    }
     at.cage = performance.now();
 
-    const mesh = scanMesh(o.mesh, lib, { hash: o.range !== undefined });
+    // Chunk size and thread count within the memory limit (coordinates held at once).
+    // By default a chunk also holds at most CHUNK_LINES output lines over all its poses.
+    let chunk = o.chunk ?? Math.max(1, Math.min(CHUNK_POINTS, Math.floor(CHUNK_BYTES / perPoint), Math.floor(CHUNK_LINES / poses.length)));
+    // With workers and a 3D cage, they start on the first chunks while the mesh is still read:
+    // a chunk is given out once the points read are enough for it and a chunk for every
+    // thread after it, so that every thread is used and the chunk size stays `chunk`.
+    const schedule = new Schedule(pool, dim);
+    const early = pool && dim === 3 && chunk * perPoint <= limit / most ? { start: o.range?.[0] ?? 0, end: o.range?.[1] ?? Infinity } : null;
+    const onBlock = early
+      ? (pos, have) => {
+          const { start, end } = early;
+          for (;;) {
+            const a = start + schedule.chunks.length * chunk;
+            if (a + (1 + most) * chunk > Math.min(have, end)) break;
+            if (!schedule.stream([a, a + chunk], pos.slice(3 * a, 3 * (a + chunk)), limit / most)) break;
+          }
+        }
+      : undefined;
+    const mesh = scanMesh(o.mesh, lib, { hash: o.range !== undefined, onBlock });
     if (mesh.dim === 3 && dim === 2) throw new Error(`${o.mesh}: the mesh is 3D (non-zero z) but the cage ${o.cage} is 2D (all z = 0)`);
     const points = lib.objPositions(mesh, dim);
     const n = mesh.count;
@@ -223,18 +281,17 @@ export async function runDeform(o, lib, libUrl, codes) {
     const count = end - start;
     at.mesh = performance.now();
 
-    // Chunk size and thread count within the memory limit (coordinates held at once).
-    // By default a chunk also holds at most CHUNK_LINES output lines over all its poses.
-    let chunk = o.chunk ?? Math.max(1, Math.min(CHUNK_POINTS, Math.floor(CHUNK_BYTES / perPoint), Math.floor(CHUNK_LINES / poses.length)));
     const threads = Math.max(1, Math.min(most, Math.ceil(count / Math.min(chunk, count))));
     chunk = Math.max(1, Math.min(chunk, count, Math.floor(limit / threads / perPoint)));
-    const chunks = [];
-    for (let a = start; a < end; a += chunk) chunks.push([a, Math.min(end, a + chunk)]);
+    const chunks = schedule.chunks;
+    const given = chunks.length;
+    for (let a = given > 0 ? chunks[given - 1][1] : start; a < end; a += chunk) chunks.push([a, Math.min(end, a + chunk)]);
+    if (threads > 1 && o.chunk === undefined) tail(chunks, threads, given);
     const memoryLimit = limit / threads;
     if (pool && threads === 1) {
       pool.close();
       pool = null;
-    }
+    } else pool?.retire(threads - 1);
 
     const writers = [];
     let meshWriter = null;
@@ -279,29 +336,9 @@ export async function runDeform(o, lib, libUrl, codes) {
         const msg = outsideMessage(cage, points, dim, start, end);
         return msg === null ? e : new Error(`CageDeformer.create: ${msg}`);
       };
-      if (threads === 1) {
-        // One thread: the chunks in this thread, one after another (no worker to start or feed).
-        const engine = chunkEngine(lib, spec, cage);
-        try {
-          for (const ch of chunks) {
-            let r;
-            try {
-              r = engine.run(points.subarray(ch[0] * dim, ch[1] * dim), memoryLimit);
-            } catch (e) {
-              throw outside(e);
-            }
-            consume(r, ch);
-            // Let signals through between chunks.
-            await new Promise((go) => setImmediate(go));
-          }
-        } finally {
-          engine.dispose();
-        }
-      } else {
-        await inWorkers(pool, threads, chunks, points, dim, memoryLimit, consume, outside);
-        pool.close();
-        pool = null;
-      }
+      await schedule.run(lib, spec, cage, points, memoryLimit, consume, outside);
+      pool?.close();
+      pool = null;
       at.deform = performance.now();
       meshWriter?.finish();
       for (const w of writers) w.close();
@@ -343,6 +380,7 @@ export async function runDeform(o, lib, libUrl, codes) {
           threads,
           chunkPoints: chunk,
           chunks: chunks.length,
+          chunksWhileReading: given,
           storedBytes: perPoint * count,
           chunkBytes: perPoint * chunk,
           partitionOfUnityError: totals.pou,
@@ -361,64 +399,151 @@ export async function runDeform(o, lib, libUrl, codes) {
 }
 
 /**
- * Spreads `chunks` over the first `threads` workers of `pool` and hands the results to
- * `consume` in chunk order (a chunk that finishes early waits for those before it). Each
- * worker has a second chunk queued while more than one chunk per worker is left, so that it
- * does not wait for this thread between chunks; the last ones go one at a time, so that the
- * workers finish together.
+ * Splits the last chunks (about two per thread, none before `from`) into quarters, so that the
+ * threads finish within a small chunk of each other.
  */
-function inWorkers(pool, threads, chunks, points, dim, memoryLimit, consume, outside) {
-  return new Promise((resolve, reject) => {
-    pool.retire(threads);
-    const { workers } = pool;
-    const queued = new Map(workers.map((w) => [w, 0]));
-    const waiting = new Map();
-    let next = 0;
-    let written = 0;
-    let over = false;
-    const stop = (e) => {
-      if (over) return;
-      over = true;
-      reject(e);
-    };
-    const give = (w) => {
-      while (next < chunks.length && queued.get(w) < (chunks.length - next > threads ? 2 : 1)) {
-        const id = next++;
-        const [a, b] = chunks[id];
-        const p = points.slice(a * dim, b * dim);
-        w.postMessage({ id, points: p, memoryLimit }, [p.buffer]);
-        queued.set(w, queued.get(w) + 1);
+function tail(chunks, threads, from) {
+  const split = [];
+  for (const [a, b] of chunks.splice(Math.max(from, chunks.length - 2 * threads))) {
+    const step = Math.max(1, Math.ceil((b - a) / 4));
+    for (let x = a; x < b; x += step) split.push([x, Math.min(b, x + step)]);
+  }
+  chunks.push(...split);
+}
+
+/** How many chunks a worker has queued at most: two while plenty are left, so that it does not wait for this thread between chunks. */
+const QUEUE = 2;
+
+/**
+ * The chunks `[start, end)` computed in this thread and in the workers of `pool` (null: this
+ * thread alone), their results handed to `consume` in chunk order (a chunk that finishes early
+ * waits for those before it). `stream` gives a worker a chunk while the mesh is still being
+ * read; `run` then computes the rest: this thread takes the next chunk whenever it has finished
+ * one and handed on the workers' results, each worker has up to QUEUE chunks queued while more
+ * than two per thread are left, and the last ones go one at a time, so that the threads finish
+ * together.
+ */
+class Schedule {
+  constructor(pool, dim) {
+    this.pool = pool;
+    this.dim = dim;
+    this.chunks = [];
+    this.next = 0;
+    this.written = 0;
+    this.results = new Map();
+    this.queued = new Map((pool?.workers ?? []).map((w) => [w, 0]));
+    this.error = null;
+    this.job = null;
+    this.over = false;
+    if (pool) {
+      pool.handlers = { fail: (e) => this.fail(e), message: (w, m) => this.received(w, m) };
+      if (pool.early) this.fail(pool.early);
+    }
+  }
+
+  /** Gives chunk `range` (its `points`, xyz) to a worker with room in its queue; false when none has. */
+  stream(range, points, memoryLimit) {
+    this.pool.receive();
+    const w = this.pool.workers.find((x) => this.queued.get(x) < QUEUE);
+    if (!w || this.error) return false;
+    const id = this.chunks.length;
+    this.chunks.push(range);
+    this.next = id + 1;
+    this.post(w, id, points, memoryLimit);
+    return true;
+  }
+
+  post(w, id, points, memoryLimit) {
+    w.postMessage({ id, points, memoryLimit }, [points.buffer]);
+    this.queued.set(w, this.queued.get(w) + 1);
+  }
+
+  /** Tops up the queue of worker `w` from the chunks not given out yet. */
+  give(w) {
+    const { chunks, job } = this;
+    const threads = this.queued.size + 1;
+    while (this.next < chunks.length && this.queued.get(w) < (chunks.length - this.next > 2 * threads ? QUEUE : 1)) {
+      const id = this.next++;
+      const [a, b] = chunks[id];
+      this.post(w, id, job.points.slice(a * this.dim, b * this.dim), job.memoryLimit);
+    }
+  }
+
+  received(w, m) {
+    if (this.over) return;
+    if (m.error) {
+      this.fail(Object.assign(new Error(m.error.message), { code: m.error.code }));
+      return;
+    }
+    this.queued.set(w, this.queued.get(w) - 1);
+    this.results.set(m.id, m);
+    if (!this.job) return;
+    this.give(w);
+    this.flush();
+  }
+
+  /** Stops at the first error (kept until `run` when it comes while the mesh is read); a chunk's points-outside error gets the whole run's figures. */
+  fail(e) {
+    if (this.over) return;
+    if (!this.job) {
+      this.error ??= e;
+      return;
+    }
+    this.over = true;
+    this.job.engine?.dispose();
+    this.job.reject(this.job.outside(e));
+  }
+
+  /** Hands on the results that are next in order; the end when all are in. */
+  flush() {
+    const { job } = this;
+    try {
+      while (this.results.has(this.written)) {
+        const r = this.results.get(this.written);
+        this.results.delete(this.written);
+        job.consume(r, this.chunks[this.written]);
+        this.written++;
       }
-    };
-    pool.handlers = {
-      fail: stop,
-      message(w, m) {
-        if (over) return;
-        if (m.error) {
-          stop(outside(Object.assign(new Error(m.error.message), { code: m.error.code })));
-          return;
-        }
-        queued.set(w, queued.get(w) - 1);
-        waiting.set(m.id, m);
-        give(w);
+    } catch (e) {
+      this.fail(e);
+      return;
+    }
+    if (this.written === this.chunks.length && !this.over) {
+      this.over = true;
+      job.engine?.dispose();
+      job.resolve();
+    }
+  }
+
+  /** Computes every chunk not given out yet (`points` flat, `dim` per point, global indices). */
+  run(lib, spec, cage, points, memoryLimit, consume, outside) {
+    return new Promise((resolve, reject) => {
+      this.job = { points, memoryLimit, consume, outside, resolve, reject, engine: null };
+      // The workers left after the thread count was settled (none given a chunk was stopped).
+      const live = new Set(this.pool && !this.pool.closed ? this.pool.workers : []);
+      for (const w of [...this.queued.keys()]) if (!live.has(w)) this.queued.delete(w);
+      if (this.error) {
+        this.fail(this.error);
+        return;
+      }
+      for (const w of this.queued.keys()) this.give(w);
+      this.flush();
+      // This thread's share: a chunk, then the event loop (the workers' results, signals).
+      const own = () => {
+        if (this.over || this.next >= this.chunks.length) return;
         try {
-          while (waiting.has(written)) {
-            const r = waiting.get(written);
-            waiting.delete(written);
-            consume(r, chunks[written]);
-            written++;
-          }
+          this.job.engine ??= chunkEngine(lib, spec, cage);
+          const id = this.next++;
+          const [a, b] = this.chunks[id];
+          this.results.set(id, this.job.engine.run(points.subarray(a * this.dim, b * this.dim), memoryLimit));
         } catch (e) {
-          stop(e);
+          this.fail(e);
           return;
         }
-        if (written === chunks.length) {
-          over = true;
-          resolve();
-        }
-      },
-    };
-    if (pool.early) stop(pool.early);
-    else for (const w of workers) give(w);
-  });
+        this.flush();
+        setImmediate(own);
+      };
+      own();
+    });
+  }
 }

@@ -109,9 +109,11 @@ function plainFace(b, p, end, count) {
  * messages of `parseObj`; plain `v` and `f` records are read directly), keeping only what the
  * CLI needs: the positions (xyz per vertex), whether every z is 0, the number of lines, the
  * SHA-256 of the file's bytes (with `hash`), and the layout of the lines around the `v` records
- * for `MeshWriter`. `lib` is the library; `block` the bytes read at a time (a line longer grows it).
+ * for `MeshWriter`. `lib` is the library; `block` the bytes read at a time (a line longer grows it);
+ * `onBlock(positions, count)`, if given, sees the positions read so far (xyz, `count` points
+ * and perhaps more numbers after them) after each block.
  */
-export function scanMesh(path, lib, { hash = true, block = BLOCK } = {}) {
+export function scanMesh(path, lib, { hash = true, block = BLOCK, onBlock } = {}) {
   const sha = hash ? createHash('sha256') : null;
   let fd;
   try {
@@ -218,6 +220,7 @@ export function scanMesh(path, lib, { hash = true, block = BLOCK } = {}) {
         line(view, p, nl > p && view[nl - 1] === 13 ? nl - 1 : nl, base + p);
         p = nl + 1;
       }
+      onBlock?.(pos, n / 3);
       if (p > 0) {
         const whole = view.subarray(0, p);
         if (!crlf && whole.indexOf(13) >= 0) crlf = true;

@@ -1,18 +1,25 @@
 // A worker thread of `somigliana deform --threads N`: its own wasm instance (from the module
 // the main thread compiled), computing the chunks it is sent (cli-engine.js). Messages:
-// in { id, points, memoryLimit } → out { id, blocks, pou, precomputeMs, deformMs, formatMs }
-// (blocks: the `v` lines of each pose as bytes, handed over) or { id, error: { code, message } }.
+// in { setup: { module, spec, results } } once, then { id, points, memoryLimit }; out, on the
+// port `results`: { id, blocks, pou, precomputeMs, deformMs, formatMs } (blocks: the `v` lines
+// of each pose as bytes, handed over) or { id, error: { code, message } }.
 import { parentPort, workerData } from 'node:worker_threads';
 import { chunkEngine } from './cli-engine.js';
 
 const lib = await import(workerData.lib);
-lib.initSync(workerData.module);
-const engine = chunkEngine(lib, workerData.spec);
-parentPort.on('message', ({ id, points, memoryLimit }) => {
+let engine = null;
+let results = null;
+parentPort.on('message', ({ setup, id, points, memoryLimit }) => {
+  if (setup) {
+    lib.initSync(setup.module);
+    engine = chunkEngine(lib, setup.spec);
+    results = setup.results;
+    return;
+  }
   try {
     const r = engine.run(points, memoryLimit);
-    parentPort.postMessage({ id, ...r }, r.blocks.map((b) => b.buffer));
+    results.postMessage({ id, ...r }, r.blocks.map((b) => b.buffer));
   } catch (e) {
-    parentPort.postMessage({ id, error: { code: e?.code, message: String(e?.message ?? e) } });
+    results.postMessage({ id, error: { code: e?.code, message: String(e?.message ?? e) } });
   }
 });

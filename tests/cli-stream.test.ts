@@ -87,6 +87,10 @@ describe('chunks and threads give the bytes of the whole-matrix run', () => {
       const j = JSON.parse(r.out);
       expect(j.threads).toBe(Math.min(Number(threads), Math.ceil(1500 / Number(chunk))));
       expect(j.chunks).toBe(Math.ceil(1500 / Math.min(Number(chunk), 1500)));
+      // With workers, the first chunks go to them while the mesh is read (as many as they queue),
+      // once the points read hold them and a chunk for every thread after them.
+      const early = Number(threads) > 1 && (1 + Number(threads)) * Number(chunk) <= 1500;
+      expect(j.chunksWhileReading).toBe(early ? 2 * (Number(threads) - 1) : 0);
       expect(read(out).equals(want), `--threads ${threads} --chunk ${chunk}`).toBe(true);
     }
     // The points did move (the comparison is not between two copies of the input).
@@ -130,6 +134,18 @@ describe('chunks and threads give the bytes of the whole-matrix run', () => {
       expectCliError(r, 1, /2 of 1500 points lie outside or on the cage \(first: 700, 1400\)/);
     }
     expect(readdirSync(dir).filter((f) => f.startsWith('far-out'))).toEqual([]);
+  });
+
+  it('a chunk outside the cage that a worker was given while the mesh was read: the same whole-run message', () => {
+    const lines = MESH.split('\n');
+    const vAt = lines.flatMap((l, i) => (l.startsWith('v ') ? [i] : []));
+    lines[vAt[3]] = 'v 0 5 0';
+    lines[vAt[1400]] = 'v 0 0 -4';
+    write('far3.obj', lines.join('\n'));
+    // Chunks of 2: the worker's second chunk, [2, 4), holds point 3.
+    const r = cli('deform', '--mesh', 'far3.obj', '--cage', 'cage.obj', '--deformed-cage', POSES[0], '--out', 'far3-out.obj', '--threads', '2', '--chunk', '2');
+    expectCliError(r, 1, /2 of 1500 points lie outside or on the cage \(first: 3, 1400\)/);
+    expect(readdirSync(dir).filter((f) => f.startsWith('far3-out'))).toEqual([]);
   });
 });
 
