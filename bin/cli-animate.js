@@ -91,8 +91,8 @@ function cageText(p, dim) {
 
 /** Runs `animate`; the arguments are those of runDeform. */
 export async function runAnimate(o, lib, libUrl, codes) {
-  const module = await lib.compileWasm();
-  await lib.init(module);
+  // initSync: the library's async init takes some 30 ms longer in Node for the same instance.
+  lib.initSync(await lib.compileWasm());
   const restObj = readObj(lib, o.cage);
   const dim = cageFrom(lib, restObj, o.cage).dim;
   const keys = readKeys(lib, o.keys, restObj, o.cage, dim);

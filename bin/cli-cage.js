@@ -32,7 +32,8 @@ export function parseCage(argv) {
 
 /** Generates the cage and writes it; `--json` prints the figures. */
 export async function runCage(o, lib) {
-  await lib.init();
+  // initSync: the library's async init takes some 30 ms longer in Node for the same instance.
+  lib.initSync(await lib.compileWasm());
   const obj = readObj(lib, o.mesh);
   const tris = lib.objTriangles(obj);
   if (tris.length === 0) throw new Error(`${o.mesh}: the mesh has no faces ('f' records) to enclose`);
