@@ -4,7 +4,9 @@
 // 1 000 000 points generated inside the bar's cage (peak memory). The peak memory is the CLI's
 // own figure (`maxRSSBytes` of its --json output: the process's maximum resident set, worker
 // threads included). `--threads 1` computes its chunks in the main thread, one core's work
-// with no worker to start or to feed, so the speed-up is against the best one-core run.
+// with no worker to start or to feed, so the speed-up is against the best one-core run. The
+// target is the whole process's speed-up (the command line as a user runs it, only --threads
+// differing).
 import { execFile, execFileSync } from 'node:child_process';
 import { promisify } from 'node:util';
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -58,15 +60,16 @@ function cli(root, args) {
   return { ...JSON.parse(out), processMs: performance.now() - t0 };
 }
 
-/** The same, `count` copies at once (each with its own `--out`). */
+/** The same, `count` copies at once (each with its own `--out`); `processMs`: until the last has exited. */
 async function cliTogether(root, count, args, out) {
   const run = promisify(execFile);
+  const t0 = performance.now();
   const outs = await Promise.all(
     Array.from({ length: count }, (_, i) =>
       run(process.execPath, [join(root, 'bin', 'somigliana.js'), 'deform', ...args, '--out', `${out}${i}.obj`, '--json', '--quiet'], { encoding: 'utf8', maxBuffer: 1 << 24 }),
     ),
   );
-  return outs.map((o) => JSON.parse(o.stdout));
+  return { runs: outs.map((o) => JSON.parse(o.stdout)), processMs: performance.now() - t0 };
 }
 
 /** The CLI benchmark; `say` prints a line of the text report. Returns the figures. */
@@ -83,7 +86,8 @@ export async function benchCli({ root, lib, say, quick }) {
       const runs = [];
       // 1 thread and every core alternate round by round (this shared machine's speed drifts).
       // Each round also runs `all` one-thread copies at once: the speed-up of independent
-      // processes, the most that the machine gives at that moment.
+      // processes, the most that the machine gives at that moment (of the deformation, and of
+      // the whole process, each copy with its own start).
       for (let r = 0; r < rounds; r++) {
         // Which goes first alternates too, so that a drift does not favour one.
         const first = r % 2 === 0 ? '1' : String(all);
@@ -92,13 +96,20 @@ export async function benchCli({ root, lib, say, quick }) {
         const one = out['1'];
         const many = out[String(all)];
         const copies = await cliTogether(root, all, [...base, '--threads', '1'], join(dir, 'copy'));
-        runs.push({ one, many, ceiling: (all * one.wallMs) / Math.max(...copies.map((c) => c.wallMs)) });
+        // The one-thread run's serial start (Node's start, the imports, the wasm and the cage,
+        // before any chunk can be computed) with the rest sped up as much as the copies' was:
+        // the most one process could reach in this round.
+        const serial = one.processMs - one.commandMs + one.phasesMs.wasm + one.phasesMs.cage;
+        const ceiling = (all * one.wallMs) / Math.max(...copies.runs.map((c) => c.wallMs));
+        runs.push({ one, many, ceiling, processCeiling: (all * one.processMs) / copies.processMs, serial, bound: one.processMs / (serial + (one.processMs - serial) / ceiling) });
       }
       const same = readFileSync(join(dir, 'h1.obj')).equals(readFileSync(join(dir, 'hn.obj')));
       const ratios = runs.map((r) => r.one.wallMs / r.many.wallMs);
       const speedup = median(ratios);
       const processRatios = runs.map((r) => r.one.processMs / r.many.processMs);
       const ceilings = runs.map((r) => r.ceiling);
+      const processCeilings = runs.map((r) => r.processCeiling);
+      const bounds = runs.map((r) => r.bound);
       const phases = (k) => Object.fromEntries(Object.keys(runs[0][k].phasesMs).map((p) => [p, median(runs.map((r) => r[k].phasesMs[p]))]));
       results.horse = {
         points: runs[0].one.points,
@@ -106,11 +117,14 @@ export async function benchCli({ root, lib, say, quick }) {
         rounds,
         oneThreadMs: median(runs.map((r) => r.one.wallMs)),
         allThreadsMs: median(runs.map((r) => r.many.wallMs)),
-        speedup: { value: speedup, target: TARGET_SPEEDUP, spread: [Math.min(...ratios), Math.max(...ratios)], rounds: ratios },
-        processSpeedup: { value: median(processRatios), spread: [Math.min(...processRatios), Math.max(...processRatios)] },
+        speedup: { value: median(processRatios), target: TARGET_SPEEDUP, spread: [Math.min(...processRatios), Math.max(...processRatios)], rounds: processRatios },
+        deformSpeedup: { value: speedup, spread: [Math.min(...ratios), Math.max(...ratios)], rounds: ratios },
         processMs: { oneThread: median(runs.map((r) => r.one.processMs)), allThreads: median(runs.map((r) => r.many.processMs)) },
         phasesMs: { oneThread: phases('one'), allThreads: phases('many') },
         independentCopiesSpeedup: { value: median(ceilings), spread: [Math.min(...ceilings), Math.max(...ceilings)] },
+        independentCopiesProcessSpeedup: { value: median(processCeilings), spread: [Math.min(...processCeilings), Math.max(...processCeilings)] },
+        serialStartMs: median(runs.map((r) => r.serial)),
+        serialBound: { value: median(bounds), spread: [Math.min(...bounds), Math.max(...bounds)] },
         maxRSSBytes: { oneThread: Math.max(...runs.map((r) => r.one.maxRSSBytes)), allThreads: Math.max(...runs.map((r) => r.many.maxRSSBytes)) },
         cpuMs: { oneThread: median(runs.map((r) => r.one.cpuMs)), allThreads: median(runs.map((r) => r.many.cpuMs)) },
         wholeMatrixBytes: runs[0].one.storedBytes,
@@ -128,11 +142,17 @@ export async function benchCli({ root, lib, say, quick }) {
       }
       say(`(deform: from the mesh read to the last byte written, the part that threads share out; process: the whole command, Node's start included;`);
       say(` CPU: the process's user + system time, all threads. The whole coordinate matrix would be ${mb(h.wholeMatrixBytes)}.)`);
+      const list = (xs) => xs.map((x) => x.toFixed(2)).join(', ');
+      const whole = h.speedup.value;
       say(
-        `speed-up ${speedup.toFixed(2)} (rounds ${ratios.map((x) => x.toFixed(2)).join(', ')})   target ≥ ${TARGET_SPEEDUP} on 2 cores ${speedup >= TARGET_SPEEDUP ? 'ok' : 'MISSED'}${all !== 2 ? ` (this machine has ${all})` : ''}; outputs identical: ${same ? 'yes' : 'NO'}`,
+        `speed-up of the whole process ${whole.toFixed(2)} (rounds ${list(processRatios)})   target ≥ ${TARGET_SPEEDUP} on 2 cores ${whole >= TARGET_SPEEDUP ? 'ok' : 'MISSED'}${all !== 2 ? ` (this machine has ${all})` : ''}; outputs identical: ${same ? 'yes' : 'NO'}`,
       );
-      say(`whole process: speed-up ${h.processSpeedup.value.toFixed(2)} (rounds ${processRatios.map((x) => x.toFixed(2)).join(', ')}); the serial start (Node, wasm, reading the inputs) is in both`);
-      say(`${all} independent one-thread runs at once, against one alone: ${median(ceilings).toFixed(2)} (rounds ${ceilings.map((x) => x.toFixed(2)).join(', ')}), what the machine allowed`);
+      say(`deform phase alone: speed-up ${speedup.toFixed(2)} (rounds ${list(ratios)}); with ${all} threads the first chunks are computed while the mesh is still read, before this phase`);
+      say(`${all} independent one-thread runs at once, against one alone: ${median(ceilings).toFixed(2)} for the deform phase (rounds ${list(ceilings)}), what the machine allowed;`);
+      say(` ${median(processCeilings).toFixed(2)} for the whole processes (rounds ${list(processCeilings)}), each with its own start`);
+      say(
+        `the one-thread run's serial start (Node, imports, wasm, cage: ${h.serialStartMs.toFixed(0)} ms of ${h.processMs.oneThread.toFixed(0)}) with the rest sped up as the copies' was bounds one process at ${h.serialBound.value.toFixed(2)} (rounds ${list(bounds)})`,
+      );
     } else {
       say('\n(../shared/data/horse not found: the CLI horse case is skipped)');
     }
