@@ -13,11 +13,16 @@
 // polygon (the margin is printed), so the points that leave it are the method's: the global
 // variant (β = 0) leaves 19 % outside and Green 25 % (MVC, which reproduces this map almost
 // exactly, none). The target "outside ≤ β=0" beside "no point outside" therefore asks what
-// local rotations must not do: add points outside to those of the global variant.
+// local rotations must not do: add points outside to those of the global variant. On the 2D
+// cases the benchmark also evaluates the point formula itself (scripts/quality-oracle.mjs)
+// with the ideal map's own rotation field and the magnitudes fitted to the ideal map, the
+// best any point rotations can do that follow the ideal's rotations; where that leaves
+// samples outside, the target is printed as unreachable with those figures.
 import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import * as Q from './quality-cases.mjs';
+import * as O from './quality-oracle.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const json = process.argv.includes('--json');
@@ -76,10 +81,41 @@ function runCase(c) {
     const params = r.method === 'somigliana' ? { blend: r.blend, rotations: r.mode, bulging: 'none' } : {};
     row(r.method, r.mode, r.blend, deformers[r.method].deformF64(c.deformed, params));
   }
+  // What no rotation field can do (2D cases with an ideal map): the point formula with the
+  // ideal map's own rotation field, or with the global rotation, and the magnitudes fitted to
+  // the ideal map by least squares; the samples these leave outside are the base method's.
+  if (c.ideal && dim === 2) {
+    const formula = O.pointFormula2(Array.from({ length: n }, (_, i) => deformers.somigliana.row(i)), c.cage, c.deformed, 0.3);
+    const pts = Array.from({ length: n }, (_, i) => [c.points[2 * i], c.points[2 * i + 1]]);
+    const meanOf = (points) => pts.reduce((a, _, i) => a + Math.hypot(points[2 * i] - c.ideal[2 * i], points[2 * i + 1] - c.ideal[2 * i + 1]), 0) / n / c.length;
+    const fit = (angles) => {
+      const { points } = O.bestMagnitudes(formula, angles, c.ideal);
+      return { outside: deformed.inside(points).filter((x) => !x).length, mean: meanOf(points) };
+    };
+    const exact = pts.map((p) => O.polarAngle(c.map, p));
+    const phi = rotationOf2(c.cage, c.deformed);
+    const stretched = O.withMagnitudes(formula, exact, O.idealStretchMagnitudes(c.map, c.cage, 0.3, phi));
+    c.oracle = { samples: n, exactField: fit(exact), globalRotation: fit(new Array(n).fill(phi)), exactFieldIdealStretches: { outside: deformed.inside(stretched).filter((x) => !x).length, mean: meanOf(stretched) } };
+  }
   for (const d of Object.values(deformers)) d.dispose();
   cage.dispose();
   deformed.dispose();
   return rows;
+}
+
+/** The angle of the least-squares similarity from `a` to `b` (flat polygons; docs/math.md#step-1-similarity-fit). */
+function rotationOf2(a, b) {
+  const m = a.length / 2;
+  const mean = (p, k) => p.filter((_, i) => i % 2 === k).reduce((s, x) => s + x, 0) / m;
+  const [ax, ay, bx, by] = [mean(a, 0), mean(a, 1), mean(b, 0), mean(b, 1)];
+  let dot = 0;
+  let cross = 0;
+  for (let i = 0; i < m; i++) {
+    const [px, py, qx, qy] = [a[2 * i] - ax, a[2 * i + 1] - ay, b[2 * i] - bx, b[2 * i + 1] - by];
+    dot += px * qx + py * qy;
+    cross += px * qy - py * qx;
+  }
+  return Math.atan2(cross, dot);
 }
 
 /** Distance of (x, y) from the closed polygon `p` (flat). */
@@ -103,7 +139,7 @@ const cases = [];
   const lat = Q.lattice2(40, 10);
   const measure = (p) => Q.latticeArea(p, lat.nx, lat.ny);
   for (const [name, map] of [['2D bar, 90° arc bend', Q.arcBend(Math.PI / 2)], ['2D bar, 60° twist', Q.twist2(Math.PI / 3)]]) {
-    cases.push({ name, dim: 2, length: Q.BAR2.length, cage: flat(poly), deformed: flat(poly.map(map)), points: flat(lat.pts), ideal: flat(lat.pts.map(map)), measure });
+    cases.push({ name, dim: 2, length: Q.BAR2.length, cage: flat(poly), deformed: flat(poly.map(map)), points: flat(lat.pts), ideal: flat(lat.pts.map(map)), map, measure });
   }
 }
 
@@ -139,16 +175,31 @@ for (const c of cases) {
   const p1 = pick(c.name, 'point', 1);
   const p0 = pick(c.name, 'point', 0);
   const v1 = pick(c.name, 'vertex', 1);
-  targets.push({ case: c.name, target: 'point β=1: no point outside the cage', value: p1.outsideFraction, met: p1.outsideFraction === 0 });
+  // Unreachable where even the ideal rotation field, with the magnitudes that best fit the
+  // ideal map, leaves samples outside (and so does the global rotation): then no rotation
+  // field that follows the ideal map's rotations keeps them in.
+  const o = c.oracle;
+  const unreachable = p1.outsideFraction > 0 && o && o.exactField.outside > 0 && o.globalRotation.outside > 0
+    ? `the ideal map's rotation field with the magnitudes fitted to the ideal map by least squares leaves ${o.exactField.outside}/${o.samples} samples outside (mean distance ${o.exactField.mean.toFixed(4)}), the global rotation with such magnitudes ${o.globalRotation.outside}/${o.samples}; every ideal image lies inside the deformed cage (margin ${c.idealMargin.toFixed(4)}), so these are the base method's`
+    : null;
+  targets.push({ case: c.name, target: 'point β=1: no point outside the cage', value: p1.outsideFraction, met: p1.outsideFraction === 0, unreachable });
   // What local rotations must not add: points outside beyond those of the global variant.
   targets.push({ case: c.name, target: 'point β=1: outside ≤ β=0 (no drift added)', value: [p1.outsideFraction, p0.outsideFraction], met: p1.outsideFraction <= p0.outsideFraction });
-  if (c.ideal) targets.push({ case: c.name, target: 'point β=1: mean distance ≤ β=0', value: [p1.meanDist, p0.meanDist], met: p1.meanDist <= p0.meanDist });
+  if (c.ideal) {
+    // Where missed: what the ideal map's own rotations and stretches give in its place.
+    const e = o?.exactFieldIdealStretches;
+    const note = p1.meanDist > p0.meanDist && e
+      ? `the ideal map's rotation field with the ideal map's own stretches in steps 5–6 gives ${e.mean.toFixed(5)}${e.mean > p0.meanDist ? ', also above β=0: rotations and stretches closer to the ideal do not bring this case closer' : ''}`
+      : null;
+    targets.push({ case: c.name, target: 'point β=1: mean distance ≤ β=0', value: [p1.meanDist, p0.meanDist], met: p1.meanDist <= p0.meanDist, digits: 4, note });
+  }
   targets.push({ case: c.name, target: 'point β=1: |volume change| ≤ vertex β=1', value: [p1.volumeChange, v1.volumeChange], met: Math.abs(p1.volumeChange) <= Math.abs(v1.volumeChange) });
 }
 
 if (json) {
   const idealMargins = Object.fromEntries(cases.filter((c) => c.idealMargin !== undefined).map((c) => [c.name, c.idealMargin]));
-  process.stdout.write(`${JSON.stringify({ cases: rows.map((r) => ({ name: r.case, method: r.method, mode: r.mode, beta: r.beta, meanDist: r.meanDist, maxDist: r.maxDist, outsideFraction: r.outsideFraction, volumeChange: r.volumeChange })), targets, idealMargins })}\n`);
+  const oracles = Object.fromEntries(cases.filter((c) => c.oracle).map((c) => [c.name, c.oracle]));
+  process.stdout.write(`${JSON.stringify({ cases: rows.map((r) => ({ name: r.case, method: r.method, mode: r.mode, beta: r.beta, meanDist: r.meanDist, maxDist: r.maxDist, outsideFraction: r.outsideFraction, volumeChange: r.volumeChange })), targets, idealMargins, oracles })}\n`);
 } else {
   const f = (x, d = 4) => (x === null ? '—' : x.toFixed(d));
   for (const c of cases) {
@@ -160,5 +211,9 @@ if (json) {
     if (c.idealMargin !== undefined) say(`every ideal image lies inside the deformed cage, the closest ${c.idealMargin.toFixed(4)} (of the length) from its boundary`);
   }
   say('\ntargets');
-  for (const t of targets) say(`  ${t.met ? 'met   ' : 'missed'} ${t.case}: ${t.target} (${[t.value].flat().map((x) => x.toPrecision(3)).join(' vs ')})`);
+  for (const t of targets) {
+    say(`  ${t.met ? 'met   ' : 'missed'} ${t.case}: ${t.target} (${[t.value].flat().map((x) => x.toPrecision(t.digits ?? 3)).join(' vs ')})`);
+    if (t.unreachable) say(`         unreachable: ${t.unreachable}`);
+    if (t.note) say(`         note: ${t.note}`);
+  }
 }

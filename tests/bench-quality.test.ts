@@ -1,9 +1,11 @@
 // The quality benchmark's ideal maps (scripts/quality-cases.mjs) against their closed forms,
-// and its measures against exact areas and volumes: a wrong ideal would make every figure of
-// `npm run bench:quality` meaningless.
+// its measures against exact areas and volumes, and its oracle (scripts/quality-oracle.mjs)
+// against the engine: a wrong ideal would make every figure of `npm run bench:quality`
+// meaningless, a wrong oracle its "unreachable" evidence.
 import { describe, expect, it } from 'vitest';
-import { Cage, init } from '../web/src/index.ts';
+import { Cage, CageDeformer, init } from '../web/src/index.ts';
 import * as Q from '../scripts/quality-cases.mjs';
+import * as O from '../scripts/quality-oracle.mjs';
 import { rng } from './helpers.ts';
 
 type Map2 = (p: Q.P2) => Q.P2;
@@ -101,5 +103,62 @@ describe('benchmark geometry and measures', () => {
     const a3 = (p: Q.P3): Q.P3 => [1.2 * p[0] + 0.3 * p[1], 0.1 * p[0] + 0.9 * p[1] + 0.2 * p[2], 0.4 * p[1] + 1.1 * p[2]];
     const det = 1.2 * (0.9 * 1.1 - 0.2 * 0.4) - 0.3 * (0.1 * 1.1);
     expect(Q.latticeVolume(l3.pts.map(a3).flat(), 4, 3, 3) / Q.latticeVolume(l3.pts.flat(), 4, 3, 3)).toBeCloseTo(det, 12);
+  });
+});
+
+describe('benchmark oracle', () => {
+  it('the point formula from the stored rows, with the global rotation and the global magnitudes, is the engine\'s global variant', async () => {
+    await init();
+    const poly = Q.barPolygon();
+    const rest = poly.flat();
+    const pts = Q.lattice2(8, 3).pts;
+    const cage = Cage.polygon(rest);
+    const d = CageDeformer.create(cage, pts.flat(), { precision: 'f64' });
+    const rows = pts.map((_, i) => d.row(i));
+    for (const [map, nu] of [[Q.arcBend(Math.PI / 2), 0.3], [Q.twist2(Math.PI / 3), 0.1]] as const) {
+      const def = poly.map(map).flat();
+      // Step 1 in closed form; without bulging η = λ = s, step 5 gives 2s(1 + 2ν/(1 − 2ν))
+      // on every edge, whose net force on a closed polygon is zero, so step 6 keeps it.
+      const mean = (p: number[], k: number) => p.filter((_, i) => i % 2 === k).reduce((a, x) => a + x, 0) / poly.length;
+      let [dot, cross, aa] = [0, 0, 0];
+      for (let i = 0; i < poly.length; i++) {
+        const [ax, ay, bx, by] = [rest[2 * i] - mean(rest, 0), rest[2 * i + 1] - mean(rest, 1), def[2 * i] - mean(def, 0), def[2 * i + 1] - mean(def, 1)];
+        dot += ax * bx + ay * by;
+        cross += ax * by - ay * bx;
+        aa += ax * ax + ay * ay;
+      }
+      const s = Math.hypot(dot, cross) / aa;
+      const f = O.pointFormula2(rows, rest, def, nu);
+      const got = O.withMagnitudes(f, pts.map(() => Math.atan2(cross, dot)), new Array(poly.length).fill(2 * s * (1 + (2 * nu) / (1 - 2 * nu))));
+      const want = d.deformF64(def, { nu, blend: 0, bulging: 'none' });
+      expect(got.reduce((m, x, i) => Math.max(m, Math.abs(x - want[i])), 0)).toBeLessThan(1e-12);
+    }
+    d.dispose();
+    cage.dispose();
+  });
+
+  it('least squares recovers the solution of a consistent system and the best fit of an inconsistent one', () => {
+    const rand = rng(7);
+    const cols = Array.from({ length: 5 }, () => Array.from({ length: 30 }, () => rand() - 0.5));
+    const x = [0.3, -1.2, 2, 0.7, -0.4];
+    const b = cols[0].map((_, i) => cols.reduce((a, c, k) => a + x[k] * c[i], 0));
+    O.leastSquares(cols, b).forEach((v, k) => expect(v).toBeCloseTo(x[k], 12));
+    // The residual of the best fit is orthogonal to every column.
+    const noisy = b.map((v) => v + rand() - 0.5);
+    const y = O.leastSquares(cols, noisy);
+    const res = noisy.map((v, i) => v - cols.reduce((a, c, k) => a + y[k] * c[i], 0));
+    for (const c of cols) expect(c.reduce((a, v, i) => a + v * res[i], 0)).toBeCloseTo(0, 10);
+  });
+
+  it('the polar rotation of the twist and the ideal stretches of a similarity', () => {
+    const angle = Math.PI / 3;
+    const tp = angle / Q.BAR2.length;
+    for (const [x, y] of [[0.5, 0.3], [3.2, -0.4], [2, 0]] as Q.P2[]) {
+      const t = tp * x;
+      expect(O.polarAngle(Q.twist2(angle), [x, y])).toBeCloseTo(Math.atan2(Math.sin(t) * (1 - y * tp), 1 - y * tp * Math.cos(t) + Math.cos(t)), 8);
+    }
+    const [s, a, nu] = [1.7, 0.6, 0.25];
+    const sim = ([x, y]: Q.P2): Q.P2 => [s * (Math.cos(a) * x - Math.sin(a) * y) + 0.3, s * (Math.sin(a) * x + Math.cos(a) * y) - 2];
+    for (const m of O.idealStretchMagnitudes(sim, Q.barPolygon().flat(), nu, a)) expect(m).toBeCloseTo(2 * s * (1 + (2 * nu) / (1 - 2 * nu)), 7);
   });
 });
