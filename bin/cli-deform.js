@@ -6,10 +6,10 @@
 import { existsSync, mkdirSync, statSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
 import { basename, dirname, join } from 'node:path';
-import { MessageChannel, Worker, receiveMessageOnPort } from 'node:worker_threads';
 import { UsageError, cageFrom, libraryCage, number, readObj, reorder, size, whole } from './cli-common.js';
 import { chunkEngine } from './cli-engine.js';
 import { BufferedWriter, MeshWriter, scanMesh } from './cli-obj.js';
+import { Pool } from './cli-pool.js';
 import { Progress } from './cli-progress.js';
 import { runHash, poseHash, shardHeader } from './cli-shard.js';
 
@@ -139,75 +139,15 @@ function outsideMessage(cage, points, dim, start, end) {
 }
 
 /**
- * Worker threads started first thing, so that their Node start and library import overlap the
- * wasm compile and the reading of the inputs here; `setup` then hands them the compiled module
- * and the cage. Each sends its results through a port of its own, which this thread can also
- * read while it is busy (`receive`, during the mesh read). `handlers` ({ message(worker, m),
- * fail(error) }) are set once chunks are given out, and a failure before that is kept in `early`.
+ * Runs `deform`; `lib` is the library, `libUrl` its URL (for the workers); `started`: the
+ * workers that `prestart` started for these options, if it did.
  */
-class Pool {
-  constructor(count, libUrl) {
-    this.handlers = null;
-    this.early = null;
-    this.closed = false;
-    this.stopped = new Set();
-    this.workers = Array.from({ length: count }, () => {
-      const w = new Worker(new URL('./cli-worker.js', import.meta.url), { workerData: { lib: libUrl } });
-      w.on('error', (e) => this.fail(new Error(`a worker thread failed: ${e.message}`)));
-      w.on('exit', (code) => {
-        if (!this.closed && !this.stopped.has(w) && code !== 0) this.fail(new Error(`a worker thread stopped (exit code ${code})`));
-      });
-      return w;
-    });
-    this.ports = new Map();
-  }
-
-  /** Gives every worker the wasm module, the chunk engine's spec (cli-engine.js) and its result port. */
-  setup(module, spec) {
-    for (const w of this.workers) {
-      const { port1, port2 } = new MessageChannel();
-      port1.on('message', (m) => this.handlers?.message(w, m));
-      this.ports.set(w, port1);
-      w.postMessage({ setup: { module, spec, results: port2 } }, [port2]);
-    }
-  }
-
-  /** Hands the results that have arrived to `handlers` now (this thread being busy). */
-  receive() {
-    for (const [w, port] of this.ports) {
-      for (let m = receiveMessageOnPort(port); m; m = receiveMessageOnPort(port)) this.handlers?.message(w, m.message);
-    }
-  }
-
-  fail(e) {
-    if (this.handlers) this.handlers.fail(e);
-    else this.early ??= e;
-  }
-
-  /** Stops the workers after the first `keep`. */
-  retire(keep) {
-    for (const w of this.workers.slice(keep)) {
-      this.stopped.add(w);
-      this.ports.get(w)?.close();
-      this.ports.delete(w);
-      w.terminate();
-    }
-    this.workers = this.workers.slice(0, keep);
-  }
-
-  close() {
-    this.closed = true;
-    for (const port of this.ports.values()) port.close();
-    for (const w of this.workers) w.terminate();
-  }
-}
-
-/** Runs `deform`; `lib` is the library, `libUrl` its URL (for the workers). */
-export async function runDeform(o, lib, libUrl, codes) {
+export async function runDeform(o, lib, libUrl, codes, started = null) {
   // Milliseconds since the process started, at the end of each phase (in --json).
   const at = { started: performance.now() };
   // This thread computes chunks too: N threads are N − 1 workers and this one.
-  const pool = o.threads > 1 ? new Pool(o.threads - 1, libUrl) : null;
+  const pool = started?.workers.length === o.threads - 1 ? started : o.threads > 1 ? new Pool(o.threads - 1, libUrl) : null;
+  if (started && pool !== started) started.close();
   try {
     await deform(o, lib, codes, pool, at);
   } finally {
@@ -262,7 +202,7 @@ async function deform(o, lib, codes, pool, at) {
     // thread after it, so that every thread is used and the chunk size stays `chunk`.
     const schedule = new Schedule(pool, dim);
     const early = pool && dim === 3 && chunk * perPoint <= limit / most ? { start: o.range?.[0] ?? 0, end: o.range?.[1] ?? Infinity } : null;
-    const onBlock = early
+    const onPoints = early
       ? (pos, have) => {
           const { start, end } = early;
           for (;;) {
@@ -272,7 +212,7 @@ async function deform(o, lib, codes, pool, at) {
           }
         }
       : undefined;
-    const mesh = scanMesh(o.mesh, lib, { hash: o.range !== undefined, onBlock });
+    const mesh = scanMesh(o.mesh, lib, { hash: o.range !== undefined, onPoints });
     if (mesh.dim === 3 && dim === 2) throw new Error(`${o.mesh}: the mesh is 3D (non-zero z) but the cage ${o.cage} is 2D (all z = 0)`);
     const points = lib.objPositions(mesh, dim);
     const n = mesh.count;

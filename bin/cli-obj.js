@@ -8,6 +8,8 @@ import { StringDecoder } from 'node:string_decoder';
 import { createHash } from 'node:crypto';
 
 const BLOCK = 1 << 20;
+/** How often `scanMesh` shows the points read so far (to start on them). */
+const POINTS_SEEN = 1024;
 
 /**
  * The lines of a file, read in blocks: `next()` gives the next line (without its `\n` and one
@@ -110,10 +112,10 @@ function plainFace(b, p, end, count) {
  * CLI needs: the positions (xyz per vertex), whether every z is 0, the number of lines, the
  * SHA-256 of the file's bytes (with `hash`), and the layout of the lines around the `v` records
  * for `MeshWriter`. `lib` is the library; `block` the bytes read at a time (a line longer grows it);
- * `onBlock(positions, count)`, if given, sees the positions read so far (xyz, `count` points
- * and perhaps more numbers after them) after each block.
+ * `onPoints(positions, count)`, if given, sees the positions read so far (xyz, `count` points
+ * and perhaps room after them) after every POINTS_SEEN points.
  */
-export function scanMesh(path, lib, { hash = true, block = BLOCK, onBlock } = {}) {
+export function scanMesh(path, lib, { hash = true, block = BLOCK, onPoints } = {}) {
   const sha = hash ? createHash('sha256') : null;
   let fd;
   try {
@@ -148,6 +150,7 @@ export function scanMesh(path, lib, { hash = true, block = BLOCK, onBlock } = {}
     pos[n++] = y;
     pos[n++] = z;
     if (z !== 0) flat = false;
+    if (onPoints && n % (3 * POINTS_SEEN) === 0) onPoints(pos, n / 3);
   };
   const endRun = () => {
     if (3 * nruns + 3 > runs.length) {
@@ -220,7 +223,6 @@ export function scanMesh(path, lib, { hash = true, block = BLOCK, onBlock } = {}
         line(view, p, nl > p && view[nl - 1] === 13 ? nl - 1 : nl, base + p);
         p = nl + 1;
       }
-      onBlock?.(pos, n / 3);
       if (p > 0) {
         const whole = view.subarray(0, p);
         if (!crlf && whole.indexOf(13) >= 0) crlf = true;

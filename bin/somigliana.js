@@ -4,11 +4,15 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { dirname, join } from 'node:path';
-import { UsageError } from './cli-common.js';
-import { parseDeform, runDeform } from './cli-deform.js';
-import { parseJoin, runJoin } from './cli-shard.js';
-import { parseCage, runCage } from './cli-cage.js';
-import { parseAnimate, runAnimate } from './cli-animate.js';
+import { prestart } from './cli-pool.js';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const libUrl = pathToFileURL(join(root, 'dist', 'src', 'index.js')).href;
+// deform's worker threads start before the rest is loaded (their own start takes about as long).
+const started = prestart(process.argv.slice(2), libUrl);
+const [{ UsageError }, { parseDeform, runDeform }, { parseJoin, runJoin }, { parseCage, runCage }, { parseAnimate, runAnimate }] = await Promise.all(
+  ['./cli-common.js', './cli-deform.js', './cli-shard.js', './cli-cage.js', './cli-animate.js'].map((m) => import(m)),
+);
 
 const USAGE = `usage: somigliana deform --mesh M.obj --cage C.obj --deformed-cage D.obj [D2.obj …] --out OUT
          [--method somigliana|green|mvc] [--nu 0.3] [--blend 0]
@@ -59,8 +63,6 @@ function fail(message, code = 1) {
   process.exit(code);
 }
 
-const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const libUrl = pathToFileURL(join(root, 'dist', 'src', 'index.js')).href;
 let lib;
 let codes;
 try {
@@ -72,7 +74,7 @@ try {
 
 /** Each command: parse(argv after the name) → options; run(options) → done. */
 const COMMANDS = {
-  deform: { parse: parseDeform, run: (o) => runDeform(o, lib, libUrl, codes) },
+  deform: { parse: parseDeform, run: (o) => runDeform(o, lib, libUrl, codes, started) },
   join: { parse: parseJoin, run: (o) => runJoin(o, lib) },
   cage: { parse: parseCage, run: (o) => runCage(o, lib) },
   animate: { parse: parseAnimate, run: (o) => runAnimate(o, lib, libUrl, codes) },

@@ -87,10 +87,12 @@ describe('chunks and threads give the bytes of the whole-matrix run', () => {
       const j = JSON.parse(r.out);
       expect(j.threads).toBe(Math.min(Number(threads), Math.ceil(1500 / Number(chunk))));
       expect(j.chunks).toBe(Math.ceil(1500 / Math.min(Number(chunk), 1500)));
-      // With workers, the first chunks go to them while the mesh is read (as many as they queue),
-      // once the points read hold them and a chunk for every thread after them.
-      const early = Number(threads) > 1 && (1 + Number(threads)) * Number(chunk) <= 1500;
-      expect(j.chunksWhileReading).toBe(early ? 2 * (Number(threads) - 1) : 0);
+      // With workers, the first chunks go to them while the mesh is read (at the 1024th point
+      // here; at least as many as they queue), once the points read hold them and a chunk for
+      // every thread after them.
+      const room = Number(threads) > 1 ? Math.max(0, Math.floor(1024 / Number(chunk)) - Number(threads)) : 0;
+      expect(j.chunksWhileReading).toBeGreaterThanOrEqual(Math.min(2 * (Number(threads) - 1), room));
+      expect(j.chunksWhileReading).toBeLessThanOrEqual(room);
       expect(read(out).equals(want), `--threads ${threads} --chunk ${chunk}`).toBe(true);
     }
     // The points did move (the comparison is not between two copies of the input).
