@@ -5,8 +5,10 @@
 // library's DeformerPool against Node's CageDeformer.create, the pool with every worker against
 // one, and the (point, face) pairs per second; each figure is printed beside its target.
 // Cases: the horse at ../shared/data/horse when present (skipped cleanly when absent) and the
-// project's largest model (public/models/star). The page is web/demo/bench.html, served by vite
-// on 127.0.0.1; the case files are served to it under /bench-data/ by this script.
+// project's largest model (public/models/star). The page is web/demo/bench.html built for
+// production (vite build; the library and the worker bundled as a deployed page ships them) and
+// served by vite preview on 127.0.0.1; the editor's section and other sections use the dev
+// server. The case files are served to the pages under /bench-data/ by this script.
 //
 // Sections in other modules. After its own measurements this script imports, when the file
 // exists, each module of SECTIONS (e.g. scripts/bench-browser-gpu.mjs) and calls its export
@@ -41,7 +43,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { CHROMIUM_ARGS } from '../tests/browser/chromium.mjs';
 import { ensureBrowser } from '../tests/browser/find-browser.mjs';
-import { benchCases, serveCases, startVite } from './bench-cases.mjs';
+import { benchCases, serveCases, startBuiltBench, startVite } from './bench-cases.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const json = process.argv.includes('--json');
@@ -67,15 +69,16 @@ const cases = benchCases(root, say);
 const vite = await startVite(root);
 const stopVite = () => vite.child.kill('SIGTERM');
 process.on('exit', stopVite);
+const built = await startBuiltBench(root);
 const browser = await chromium.launch({ executablePath: ensureBrowser(), args: CHROMIUM_ARGS, headless: true });
 const context = await browser.newContext();
 await serveCases(context, cases);
 
-async function openPage(path = 'bench.html') {
+async function openPage(path = 'bench.html', base = vite.url) {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(new URL(path, vite.url).href);
+  await page.goto(new URL(path, base).href);
   if (path === 'bench.html') {
     await page.waitForFunction(() => window.__bench !== undefined, null, { timeout: 60_000 }).catch((e) => {
       throw new Error(`the bench page did not load: ${errors.join('; ') || e.message}`);
@@ -86,11 +89,13 @@ async function openPage(path = 'bench.html') {
 
 // ---------------------------------------------------------------- precompute: Chromium vs Node
 const results = { machine: { node: process.version, cpus: cpus().length, parallelism: availableParallelism(), browser: browser.version() }, targets: TARGETS, cases: [] };
-const page = await openPage();
+const page = await openPage('bench.html', built.url);
+results.machine.page = 'bench.html built for production (vite build), served by vite preview';
 const hw = await page.evaluate(() => navigator.hardwareConcurrency);
 const workers = Math.max(2, Math.min(hw, 8));
 const rounds = Number(process.argv.find((a) => a.startsWith('--rounds='))?.slice(9) ?? (quick ? 1 : 3));
 say(`Chromium ${browser.version()} (headless), Node ${process.version}; ${cpus().length} CPUs; pool of ${workers} workers; ${rounds} round(s), Node and Chromium alternating`);
+say('precompute on the bench page built for production (vite build, vite preview): the worker is one bundled module, as deployed');
 // The speed-up needs the cores to itself: another process's load shows here (a steady load of
 // one core on two caps the pool of two near 1.3).
 results.machine.loadBefore = loadavg()[0];
@@ -133,6 +138,8 @@ for (const c of cases) {
     /** One prestarted worker over the prestarted pool (the editor's case); `poolSpeedupCold`: workers started by `create`. */
     poolSpeedup: median(perRound.map((x) => x.oneWarm / x.allWarm)),
     poolSpeedupCold: median(perRound.map((x) => x.one / x.all)),
+    /** What the headline figures are measured with. */
+    measured: { chromiumOverNode: 'one worker started by create', poolSpeedup: 'prestarted workers', pairsPerSecond: 'one prestarted worker' },
     workers,
     /** Per core: one prestarted worker's precompute (compute and messages); `pairsPerSecondCold` with its start-up. */
     pairsPerSecond: pairs / (best('oneWarm') / 1e3),
@@ -158,14 +165,17 @@ for (const c of cases) {
   say(`Chromium, 1 worker prestarted ${precompute.ms.chromiumOneWorkerPrestarted.toFixed(0).padStart(7)}`);
   say(`Chromium, ${workers} workers prestarted ${precompute.ms.chromiumPoolPrestarted.toFixed(0).padStart(6)}`);
   say(`worker start-up, no points: 1 worker ${precompute.ms.startupOneWorker.toFixed(0)} ms, ${workers} at once ${precompute.ms.startupPool.toFixed(0)} ms`);
-  say('figure                 value       target     ');
+  say('figure                 value       target          measured with');
+  const beside = {
+    chromiumOverNode: `prestarted: ${precompute.chromiumOverNodePrestarted.toFixed(3)}`,
+    poolSpeedup: `started by create: ${precompute.poolSpeedupCold.toFixed(3)}`,
+    pairsPerSecond: `with its start-up: ${precompute.pairsPerSecondCold.toExponential(2)}`,
+  };
   for (const [k, [op, goal]] of Object.entries(TARGETS)) {
     const v = precompute[k];
     const shown = k === 'pairsPerSecond' ? v.toExponential(2) : v.toFixed(3);
-    say(`${k.padEnd(20)} ${shown.padStart(9)}   ${op === '<=' ? '≤' : '≥'} ${String(k === 'pairsPerSecond' ? goal.toExponential(0) : goal).padEnd(6)} ${target(v, op, goal)}`);
+    say(`${k.padEnd(20)} ${shown.padStart(9)}   ${op === '<=' ? '≤' : '≥'} ${String(k === 'pairsPerSecond' ? goal.toExponential(0) : goal).padEnd(6)} ${target(v, op, goal).padEnd(7)} ${precompute.measured[k]} (${beside[k]})`);
   }
-  say(`prestarted worker: chromiumOverNodePrestarted ${precompute.chromiumOverNodePrestarted.toFixed(3)}`);
-  say(`workers started by create: poolSpeedupCold ${precompute.poolSpeedupCold.toFixed(3)}, pairsPerSecondCold ${precompute.pairsPerSecondCold.toExponential(2)}`);
   say(`less start-up: chromiumOverNode ${precompute.lessStartup.chromiumOverNode.toFixed(3)}, poolSpeedup ${precompute.lessStartup.poolSpeedup.toFixed(3)}`);
   say(`(Node: ${precompute.nodePairsPerSecond.toExponential(2)} pairs/s; ratios are medians of per-round ratios)`);
 }
@@ -243,6 +253,7 @@ for (const s of SECTIONS) {
 }
 
 await browser.close();
+await built.close();
 stopVite();
 results.machine.loadAfter = loadavg()[0];
 say(`load average after: ${results.machine.loadAfter.toFixed(2)} (1 min; this run's own work included)`);

@@ -54,3 +54,30 @@ export function startVite(root) {
     child.on('exit', (code) => reject(new Error(`vite exited (${code}):\n${out}`)));
   });
 }
+
+/**
+ * Builds the bench page (web/demo/bench.html) for production, as a deployed page ships it (the
+ * library and the pool's worker each one bundled module), into a temporary folder, and serves it
+ * with `vite preview` on 127.0.0.1; resolves to { url, close() }. The dev server instead loads
+ * the worker as its ten source modules, revalidated on every start: 40-65 ms of a worker's
+ * start-up that no built page pays.
+ */
+export async function startBuiltBench(root) {
+  const { build, loadConfigFromFile, preview } = await import('vite');
+  const { mkdtempSync, rmSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const outDir = mkdtempSync(join(tmpdir(), 'somigliana-bench-'));
+  const loaded = await loadConfigFromFile({ command: 'build', mode: 'production' }, join(root, 'vite.config.ts'));
+  const config = { ...loaded.config, configFile: false, logLevel: 'warn' };
+  config.build = { ...config.build, outDir, emptyOutDir: true, rolldownOptions: { input: { bench: join(root, 'web', 'demo', 'bench.html') } } };
+  await build(config);
+  const server = await preview({ ...config, preview: { port: 0, strictPort: false, host: '127.0.0.1' } });
+  const url = server.resolvedUrls?.local?.[0] ?? `http://127.0.0.1:${server.httpServer.address().port}/`;
+  return {
+    url,
+    async close() {
+      await server.close();
+      rmSync(outDir, { recursive: true, force: true });
+    },
+  };
+}
