@@ -34,9 +34,10 @@ rotation per point, which keeps strong bends inside the cage), precision f64.
   with {name} (the pose file's name without extension) or %d / %04d (its 0-based position),
   e.g. out_{name}.obj or frames/frame_%04d.obj; missing folders are made.
   The coordinates are computed in chunks of points (--chunk, default 1024 or fewer for large
-  cages) spread over --threads worker threads (default: the number of cores); memory stays
-  bounded by a chunk per thread and the output does not depend on either. --memory-limit
-  (default 3.5e9) bounds the coordinates held at once; only a limit below one point's refuses.
+  cages) spread over --threads threads (this one and N − 1 workers; default: the number of
+  cores); memory stays bounded by a chunk per thread and the output does not depend on either.
+  --memory-limit (default 3.5e9) bounds the coordinates held at once; only a limit below one
+  point's refuses.
   --range START:END (0-based, END excluded) computes points START…END−1 only and writes a shard
   (a header line, then their 'v' records); join checks that shards come from the same mesh,
   cage, pose and parameters and tile the mesh without gap or overlap, and writes the file one

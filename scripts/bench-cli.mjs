@@ -110,6 +110,7 @@ export async function benchCli({ root, lib, say, quick }) {
       const ceilings = runs.map((r) => r.ceiling);
       const processCeilings = runs.map((r) => r.processCeiling);
       const bounds = runs.map((r) => r.bound);
+      const shares = runs.map((r) => r.one.processMs / r.many.processMs / r.bound);
       const phases = (k) => Object.fromEntries(Object.keys(runs[0][k].phasesMs).map((p) => [p, median(runs.map((r) => r[k].phasesMs[p]))]));
       results.horse = {
         points: runs[0].one.points,
@@ -125,6 +126,7 @@ export async function benchCli({ root, lib, say, quick }) {
         independentCopiesProcessSpeedup: { value: median(processCeilings), spread: [Math.min(...processCeilings), Math.max(...processCeilings)] },
         serialStartMs: median(runs.map((r) => r.serial)),
         serialBound: { value: median(bounds), spread: [Math.min(...bounds), Math.max(...bounds)] },
+        shareOfBound: { value: median(shares), spread: [Math.min(...shares), Math.max(...shares)] },
         maxRSSBytes: { oneThread: Math.max(...runs.map((r) => r.one.maxRSSBytes)), allThreads: Math.max(...runs.map((r) => r.many.maxRSSBytes)) },
         cpuMs: { oneThread: median(runs.map((r) => r.one.cpuMs)), allThreads: median(runs.map((r) => r.many.cpuMs)) },
         wholeMatrixBytes: runs[0].one.storedBytes,
@@ -151,8 +153,9 @@ export async function benchCli({ root, lib, say, quick }) {
       say(`${all} independent one-thread runs at once, against one alone: ${median(ceilings).toFixed(2)} for the deform phase (rounds ${list(ceilings)}), what the machine allowed;`);
       say(` ${median(processCeilings).toFixed(2)} for the whole processes (rounds ${list(processCeilings)}), each with its own start`);
       say(
-        `the one-thread run's serial start (Node, imports, wasm, cage: ${h.serialStartMs.toFixed(0)} ms of ${h.processMs.oneThread.toFixed(0)}) with the rest sped up as the copies' was bounds one process at ${h.serialBound.value.toFixed(2)} (rounds ${list(bounds)})`,
+        `the one-thread run's serial start (Node, imports, wasm, cage: ${h.serialStartMs.toFixed(0)} ms of ${h.processMs.oneThread.toFixed(0)}) with the rest sped up as the copies' was bounds one process at ${h.serialBound.value.toFixed(2)} (rounds ${list(bounds)});`,
       );
+      say(` the whole process's speed-up reached ${h.shareOfBound.value.toFixed(2)} of that bound (median of the rounds' shares, ${h.shareOfBound.spread.map((x) => x.toFixed(2)).join('–')})`);
     } else {
       say('\n(../shared/data/horse not found: the CLI horse case is skipped)');
     }
