@@ -94,7 +94,7 @@ results.machine.page = 'bench.html built for production (vite build), served by 
 const hw = await page.evaluate(() => navigator.hardwareConcurrency);
 const workers = Math.max(2, Math.min(hw, 8));
 const rounds = Number(process.argv.find((a) => a.startsWith('--rounds='))?.slice(9) ?? (quick ? 1 : 3));
-say(`Chromium ${browser.version()} (headless), Node ${process.version}; ${cpus().length} CPUs; pool of ${workers} workers; ${rounds} round(s), Node and Chromium alternating`);
+say(`Chromium ${browser.version()} (headless), Node ${process.version}; ${cpus().length} CPUs; pool of ${workers} workers; ${rounds} round(s), Node and Chromium alternating, each variant twice per round in mirrored order (the faster kept)`);
 say('precompute on the bench page built for production (vite build, vite preview): the worker is one bundled module, as deployed');
 // The speed-up needs the cores to itself: another process's load shows here (a steady load of
 // one core on two caps the pool of two near 1.3).
@@ -115,19 +115,33 @@ for (const c of cases) {
   const pairs = c.points * c.cageFaces;
   say(`\n${c.name}: ${c.points} points, cage ${c.cageVertices} vertices / ${c.cageFaces} faces (${(pairs / 1e6).toFixed(2)} M point-face pairs)`);
   const perRound = [];
-  for (let r = 0; r < rounds; r++) {
+  const nodeRun = () => {
     const t0 = performance.now();
     lib.CageDeformer.create(cage, pts).dispose();
-    const node = performance.now() - t0;
+    return performance.now() - t0;
+  };
+  const poolRun = async (w, prestart) => page.evaluate(([id, w, prestart]) => window.__bench.pool(id, w, { prestart }), [c.id, w, prestart]);
+  // Each round runs every variant twice, in mirrored order (Node, cold 1, cold all, prestarted 1,
+  // prestarted all, then back), and keeps the faster of the two: another process's burst of work
+  // slows one run of a pair, rarely both, and the pairs of a ratio stay side by side in time.
+  for (let r = 0; r < rounds; r++) {
+    const node1 = nodeRun();
     const main = (await page.evaluate((id) => window.__bench.main(id), c.id)).ms;
     const startOne = Math.max(...(await page.evaluate((id) => window.__bench.startup(id, 1), c.id)));
-    const one = await page.evaluate((id) => window.__bench.pool(id, 1), c.id);
+    const one1 = await poolRun(1, false);
     const startAll = Math.max(...(await page.evaluate(([id, w]) => window.__bench.startup(id, w), [c.id, workers])));
-    const all = await page.evaluate(([id, w]) => window.__bench.pool(id, w), [c.id, workers]);
+    const all1 = await poolRun(workers, false);
     // Workers started ahead (DeformerPool.prestart, as the editor does at load and after each job).
-    const oneWarm = (await page.evaluate((id) => window.__bench.pool(id, 1, { prestart: true }), c.id)).ms;
-    const allWarm = (await page.evaluate(([id, w]) => window.__bench.pool(id, w, { prestart: true }), [c.id, workers])).ms;
-    perRound.push({ node, main, one: one.ms, all: all.ms, oneWarm, allWarm, startOne, startAll, oneFirstProgressMs: one.firstProgressMs, allFirstProgressMs: all.firstProgressMs });
+    const oneWarm1 = (await poolRun(1, true)).ms;
+    const allWarm1 = (await poolRun(workers, true)).ms;
+    const allWarm2 = (await poolRun(workers, true)).ms;
+    const oneWarm2 = (await poolRun(1, true)).ms;
+    const all2 = await poolRun(workers, false);
+    const one2 = await poolRun(1, false);
+    const node2 = nodeRun();
+    const runs = { node: [node1, node2], one: [one1.ms, one2.ms], all: [all1.ms, all2.ms], oneWarm: [oneWarm1, oneWarm2], allWarm: [allWarm1, allWarm2] };
+    const fastest = Object.fromEntries(Object.entries(runs).map(([k, v]) => [k, Math.min(...v)]));
+    perRound.push({ ...fastest, main, startOne, startAll, oneFirstProgressMs: one1.firstProgressMs, allFirstProgressMs: all1.firstProgressMs, runs });
   }
   cage.dispose();
   const best = (k) => Math.min(...perRound.map((x) => x[k]));
@@ -177,7 +191,7 @@ for (const c of cases) {
     say(`${k.padEnd(20)} ${shown.padStart(9)}   ${op === '<=' ? '≤' : '≥'} ${String(k === 'pairsPerSecond' ? goal.toExponential(0) : goal).padEnd(6)} ${target(v, op, goal).padEnd(7)} ${precompute.measured[k]} (${beside[k]})`);
   }
   say(`less start-up: chromiumOverNode ${precompute.lessStartup.chromiumOverNode.toFixed(3)}, poolSpeedup ${precompute.lessStartup.poolSpeedup.toFixed(3)}`);
-  say(`(Node: ${precompute.nodePairsPerSecond.toExponential(2)} pairs/s; ratios are medians of per-round ratios)`);
+  say(`(Node: ${precompute.nodePairsPerSecond.toExponential(2)} pairs/s; ratios are medians of per-round ratios, each run the faster of the round's two)`);
 }
 await page.close();
 
