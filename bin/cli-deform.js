@@ -237,6 +237,9 @@ async function deform(o, lib, codes, pool, at) {
     let meshWriter = null;
     const progress = new Progress(count, o.quiet ? 'off' : o.progress ? 'on' : 'auto');
     const totals = { precomputeMs: 0, deformMs: 0, formatMs: 0, pou: 0 };
+    // The compute span: from the first chunk's start on any thread to the last result handed
+    // to the writer, in ms since the process started; each thread's chunks and busy time.
+    const span = { first: Infinity, last: -Infinity, handedOver: 0, chunks: new Array(threads).fill(0), busy: new Array(threads).fill(0) };
     const t0 = performance.now();
     // Interrupted: remove the partial outputs (the temporary files) before leaving.
     const onSignal = (signal) => {
@@ -265,8 +268,13 @@ async function deform(o, lib, codes, pool, at) {
         totals.deformMs += r.deformMs;
         totals.formatMs += r.formatMs;
         totals.pou = Math.max(totals.pou, r.pou);
+        span.first = Math.min(span.first, r.startedAt - performance.timeOrigin);
+        span.last = Math.max(span.last, r.endedAt - performance.timeOrigin);
+        span.chunks[r.thread ?? 0]++;
+        span.busy[r.thread ?? 0] += r.endedAt - r.startedAt;
         if (meshWriter) meshWriter.feed(r.blocks, b - a);
         else r.blocks.forEach((blk, i) => writers[i].write(blk));
+        span.handedOver = performance.now();
         done += b - a;
         progress.update(done);
       };
@@ -317,6 +325,14 @@ async function deform(o, lib, codes, pool, at) {
           wallMs,
           commandMs: at.finish - at.started,
           phasesMs,
+          timing: {
+            computeStartMs: span.first,
+            computedMs: span.last,
+            handedOverMs: span.handedOver,
+            computeSpanMs: span.handedOver - span.first,
+            chunksByThread: span.chunks,
+            busyMsByThread: span.busy,
+          },
           threads,
           chunkPoints: chunk,
           chunks: chunks.length,
@@ -372,6 +388,8 @@ class Schedule {
     this.written = 0;
     this.results = new Map();
     this.queued = new Map((pool?.workers ?? []).map((w) => [w, 0]));
+    // Thread 0 is this one, 1… the workers.
+    this.thread = new Map((pool?.workers ?? []).map((w, i) => [w, i + 1]));
     this.error = null;
     this.job = null;
     this.over = false;
@@ -416,6 +434,7 @@ class Schedule {
       return;
     }
     this.queued.set(w, this.queued.get(w) - 1);
+    m.thread = this.thread.get(w);
     this.results.set(m.id, m);
     if (!this.job) return;
     this.give(w);

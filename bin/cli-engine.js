@@ -15,9 +15,13 @@ export function chunkEngine(lib, spec, cage = null) {
   // parameters only, so the frames built with the first chunk serve every chunk.
   let frames = null;
   return {
-    /** Points flat (`dim` per point) → per pose the `v` lines as bytes, and the chunk's figures. */
+    /**
+     * Points flat (`dim` per point) → per pose the `v` lines as bytes, and the chunk's figures;
+     * `startedAt` / `endedAt`: on one clock for every thread (ms since the epoch).
+     */
     run(points, memoryLimit) {
       const t0 = performance.now();
+      const startedAt = performance.timeOrigin + t0;
       const d = lib.CageDeformer.create(c, points, { method: spec.method, precision: spec.precision, memoryLimit });
       try {
         const t1 = performance.now();
@@ -33,7 +37,7 @@ export function chunkEngine(lib, spec, cage = null) {
         const formatMs = performance.now() - t1 - deformMs;
         // A figure of --json only, and as dear as applying a pose: computed when asked for.
         const pou = spec.unity ? d.partitionOfUnityError(spec.params.nu) : 0;
-        return { blocks, pou, precomputeMs: t1 - t0, deformMs, formatMs };
+        return { blocks, pou, precomputeMs: t1 - t0, deformMs, formatMs, startedAt, endedAt: performance.timeOrigin + performance.now() };
       } finally {
         d.dispose();
       }

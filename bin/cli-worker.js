@@ -1,8 +1,8 @@
 // A worker thread of `somigliana deform --threads N`: its own wasm instance (from the module
 // the main thread compiled), computing the chunks it is sent (cli-engine.js). Messages:
 // in { setup: { module, spec, results } } once, then { id, points, memoryLimit }; out, on the
-// port `results`: { id, blocks, pou, precomputeMs, deformMs, formatMs } (blocks: the `v` lines
-// of each pose as bytes, handed over) or { id, error: { code, message } }.
+// port `results`: { id, blocks, pou, precomputeMs, deformMs, formatMs, startedAt, endedAt }
+// (blocks: the `v` lines of each pose as bytes, handed over) or { id, error: { code, message } }.
 import { parentPort, workerData } from 'node:worker_threads';
 import { chunkEngine } from './cli-engine.js';
 

@@ -151,6 +151,41 @@ describe('chunks and threads give the bytes of the whole-matrix run', () => {
   });
 });
 
+describe('--json timing: the compute span on one clock for every thread', () => {
+  it('chunks per thread add up, and the span lies within the command, after the cage (after the mesh read with one thread)', () => {
+    for (const threads of ['1', '2', '3']) {
+      const r = cli(...base, '--deformed-cage', POSES[0], '--out', `t-${threads}.obj`, '--threads', threads, '--chunk', '100', '--json');
+      expect(r.code, r.err).toBe(0);
+      const j = JSON.parse(r.out);
+      const t = j.timing;
+      // The end of a phase, in ms since the process started (phasesMs: each phase's length).
+      const at = (phase: string) => {
+        let sum = 0;
+        for (const [k, v] of Object.entries(j.phasesMs as Record<string, number>)) {
+          sum += v;
+          if (k === phase) return sum;
+        }
+        throw new Error(`no phase ${phase}`);
+      };
+      expect(t.chunksByThread).toHaveLength(j.threads);
+      expect(t.chunksByThread.reduce((a: number, b: number) => a + b, 0)).toBe(j.chunks);
+      // Every thread computed some (the workers get the first chunks while the mesh is read).
+      for (const c of t.chunksByThread) expect(c, `--threads ${threads}`).toBeGreaterThan(0);
+      // A worker's chunk stamped on its own clock would start before the cage was set up here.
+      expect(t.computeStartMs).toBeGreaterThanOrEqual(at(threads === '1' ? 'mesh' : 'cage'));
+      expect(t.computeStartMs).toBeLessThanOrEqual(t.computedMs);
+      expect(t.computedMs).toBeLessThanOrEqual(t.handedOverMs);
+      expect(t.handedOverMs).toBeLessThanOrEqual(at('finish'));
+      expect(t.computeSpanMs).toBeCloseTo(t.handedOverMs - t.computeStartMs, 6);
+      // One thread's chunks follow one another within the span (timestamps rounded to 1e-3 ms or so).
+      for (const b of t.busyMsByThread) {
+        expect(b).toBeGreaterThan(0);
+        expect(b).toBeLessThanOrEqual(t.computeSpanMs + 0.05);
+      }
+    }
+  });
+});
+
 describe('several deformed cages share one precompute', () => {
   it('equal separate runs, into a pattern, a %04d pattern and a folder', () => {
     const separate = POSES.map((p, i) => {
