@@ -204,8 +204,7 @@ await page.close();
 // alternating with the bench page's prestarted pool on the same points.
 const star = cases.find((c) => c.id === 'star');
 if (star && !skip.has('editor')) try {
-  const editorRounds = [];
-  for (let r = 0; r < (quick ? 1 : rounds); r++) {
+  const editorRun = async () => {
     const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
     const ed = await ctx.newPage();
     const errors = [];
@@ -221,16 +220,28 @@ if (star && !skip.has('editor')) try {
     const model = ed.locator('.lil-controller').filter({ has: ed.locator('.lil-name', { hasText: /^model/ }) }).locator('select');
     await model.selectOption({ label: 'star' });
     await ed.waitForFunction(() => window.__editor.model === 'star' && Number.isFinite(window.__editor.precomputeMs('somigliana')), null, { timeout: 120_000 });
-    const editorMs = await ed.evaluate(() => window.__editor.precomputeMs('somigliana'));
-    const editorPoints = await ed.evaluate(() => window.__editor.meshPositions().length / 3);
+    const ms = await ed.evaluate(() => window.__editor.precomputeMs('somigliana'));
+    const points = await ed.evaluate(() => window.__editor.meshPositions().length / 3);
     await ctx.close();
+    return { ms, points };
+  };
+  const editorRounds = [];
+  // As above, each round measures both twice in mirrored order (pool, editor, editor, pool) and keeps the faster.
+  for (let r = 0; r < (quick ? 1 : rounds); r++) {
     const bp = await openPage();
     await bp.evaluate(([id, u]) => window.__bench.load(id, u.mesh, u.cage), [star.id, star.urls]);
     if (quick) await bp.evaluate(([id, n]) => window.__bench.truncate(id, n), [star.id, star.points]);
-    const poolMs = (await bp.evaluate(([id, w]) => window.__bench.pool(id, w, { prestart: true }), [star.id, workers])).ms;
+    const poolRun = async () => (await bp.evaluate(([id, w]) => window.__bench.pool(id, w, { prestart: true }), [star.id, workers])).ms;
+    const pool1 = await poolRun();
+    const ed1 = await editorRun();
+    const ed2 = await editorRun();
+    const pool2 = await poolRun();
     await bp.close();
+    const editorMs = Math.min(ed1.ms, ed2.ms);
+    const poolMs = Math.min(pool1, pool2);
+    const editorPoints = ed1.points;
     // Per point: the editor computes every mesh vertex, the bench page those inside the cage.
-    editorRounds.push({ editorMs, editorPoints, poolMs, poolPoints: star.points, ratio: editorMs / editorPoints / (poolMs / star.points) });
+    editorRounds.push({ editorMs, editorPoints, poolMs, poolPoints: star.points, ratio: editorMs / editorPoints / (poolMs / star.points), runs: { editor: [ed1.ms, ed2.ms], pool: [pool1, pool2] } });
   }
   const editor = {
     model: 'star',
@@ -241,7 +252,7 @@ if (star && !skip.has('editor')) try {
   };
   results.editor = editor;
   say(`\neditor (index.html), star, ${editorRounds[0].editorPoints} points: precompute ${editor.ms.editor.toFixed(0)} ms; the bench page's prestarted pool of ${workers} on ${star.points} points ${editor.ms.pool.toFixed(0)} ms`);
-  say(`editorOverPool       ${editor.editorOverPool.toFixed(3).padStart(9)}   ≤ ${String(EDITOR_TARGET[1]).padEnd(6)} ${target(editor.editorOverPool, ...EDITOR_TARGET)}   (per point; median of ${editorRounds.length} round(s))`);
+  say(`editorOverPool       ${editor.editorOverPool.toFixed(3).padStart(9)}   ≤ ${String(EDITOR_TARGET[1]).padEnd(6)} ${target(editor.editorOverPool, ...EDITOR_TARGET)}   (per point; median of ${editorRounds.length} round(s), each the faster of two)`);
 } catch (e) {
   say(`\neditor section failed: ${e.message}`);
   results.editor = { error: e.message };
