@@ -489,6 +489,9 @@ class Schedule {
       this.flush();
       // This thread's share: a chunk, then the event loop (the workers' results, signals).
       const own = () => {
+        // The workers' results that are in, first, so that their queues are topped up before this
+        // thread is busy with a chunk again (the event loop alone can leave a worker idle).
+        if (!this.over && this.pool && !this.pool.closed) this.pool.receive();
         if (this.over || this.next >= this.chunks.length) return;
         try {
           this.job.engine ??= chunkEngine(lib, spec, cage);
