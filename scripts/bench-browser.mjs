@@ -112,6 +112,11 @@ for (const c of cases) {
   }
   const cageObj = lib.parseObj(readFileSync(c.files.cage, 'utf8'), c.files.cage);
   const cage = lib.Cage.mesh(cageObj.positions, lib.objTriangles(cageObj));
+  // What two cores gave two independent jobs at that moment: a second page, and the two pages'
+  // prestarted one-worker pools of all the points at once (each job the whole precompute).
+  const other = await openPage('bench.html', built.url);
+  await other.evaluate(([id, u]) => window.__bench.load(id, u.mesh, u.cage), [c.id, c.urls]);
+  if (quick) await other.evaluate(([id, n]) => window.__bench.truncate(id, n), [c.id, c.points]);
   const pairs = c.points * c.cageFaces;
   say(`\n${c.name}: ${c.points} points, cage ${c.cageVertices} vertices / ${c.cageFaces} faces (${(pairs / 1e6).toFixed(2)} M point-face pairs)`);
   const perRound = [];
@@ -134,6 +139,7 @@ for (const c of cases) {
     // Workers started ahead (DeformerPool.prestart, as the editor does at load and after each job).
     const oneWarm1 = (await poolRun(1, true)).ms;
     const allWarm1 = (await poolRun(workers, true)).ms;
+    const pair = await Promise.all([page, other].map((p) => p.evaluate((id) => window.__bench.pool(id, 1, { prestart: true }), c.id)));
     const allWarm2 = (await poolRun(workers, true)).ms;
     const oneWarm2 = (await poolRun(1, true)).ms;
     const all2 = await poolRun(workers, false);
@@ -141,9 +147,12 @@ for (const c of cases) {
     const node2 = nodeRun();
     const runs = { node: [node1, node2], one: [one1.ms, one2.ms], all: [all1.ms, all2.ms], oneWarm: [oneWarm1, oneWarm2], allWarm: [allWarm1, allWarm2] };
     const fastest = Object.fromEntries(Object.entries(runs).map(([k, v]) => [k, Math.min(...v)]));
-    perRound.push({ ...fastest, main, startOne, startAll, oneFirstProgressMs: one1.firstProgressMs, allFirstProgressMs: all1.firstProgressMs, runs });
+    // Two independent jobs in the time of one would be 2.
+    const independent = (2 * fastest.oneWarm) / Math.max(...pair.map((x) => x.ms));
+    perRound.push({ ...fastest, main, startOne, startAll, oneFirstProgressMs: one1.firstProgressMs, allFirstProgressMs: all1.firstProgressMs, independentPair: pair.map((x) => x.ms), independent, runs });
   }
   cage.dispose();
+  await other.close();
   const best = (k) => Math.min(...perRound.map((x) => x[k]));
   const precompute = {
     chromiumOverNode: median(perRound.map((x) => x.one / x.node)),
@@ -164,6 +173,8 @@ for (const c of cases) {
       chromiumOneWorkerPrestarted: best('oneWarm'), chromiumPoolPrestarted: best('allWarm'), startupOneWorker: best('startOne'), startupPool: best('startAll'),
     },
     /** The same ratios with each worker's start-up (no points) taken off: what the compute itself gives. */
+    /** Two pages' one-worker pools of all the points at once: 2·(one worker) / (the slower of the two), what two independent whole jobs got (each faults in all the rows' memory, twice the pool's). */
+    independentSpeedup: median(perRound.map((x) => x.independent)),
     lessStartup: {
       chromiumOverNode: median(perRound.map((x) => (x.one - x.startOne) / x.node)),
       poolSpeedup: median(perRound.map((x) => (x.one - x.startOne) / (x.all - x.startAll))),
@@ -190,6 +201,7 @@ for (const c of cases) {
     const shown = k === 'pairsPerSecond' ? v.toExponential(2) : v.toFixed(3);
     say(`${k.padEnd(20)} ${shown.padStart(9)}   ${op === '<=' ? '≤' : '≥'} ${String(k === 'pairsPerSecond' ? goal.toExponential(0) : goal).padEnd(6)} ${target(v, op, goal).padEnd(7)} ${precompute.measured[k]} (${beside[k]})`);
   }
+  say(`two independent one-worker pages at once: speed-up ${precompute.independentSpeedup.toFixed(3)} (two whole jobs on two cores at that moment)`);
   say(`less start-up: chromiumOverNode ${precompute.lessStartup.chromiumOverNode.toFixed(3)}, poolSpeedup ${precompute.lessStartup.poolSpeedup.toFixed(3)}`);
   say(`(Node: ${precompute.nodePairsPerSecond.toExponential(2)} pairs/s; ratios are medians of per-round ratios, each run the faster of the round's two)`);
 }
