@@ -70,14 +70,17 @@ export async function startBuiltBench(root) {
   const loaded = await loadConfigFromFile({ command: 'build', mode: 'production' }, join(root, 'vite.config.ts'));
   const config = { ...loaded.config, configFile: false, logLevel: 'warn' };
   config.build = { ...config.build, outDir, emptyOutDir: true, rolldownOptions: { input: { bench: join(root, 'web', 'demo', 'bench.html') } } };
+  // Removed on exit too (a failed run, or a close that does not settle, leaves nothing behind).
+  const remove = () => rmSync(outDir, { recursive: true, force: true });
+  process.on('exit', remove);
   await build(config);
   const server = await preview({ ...config, preview: { port: 0, strictPort: false, host: '127.0.0.1' } });
   const url = server.resolvedUrls?.local?.[0] ?? `http://127.0.0.1:${server.httpServer.address().port}/`;
   return {
     url,
     async close() {
+      remove();
       await server.close();
-      rmSync(outDir, { recursive: true, force: true });
     },
   };
 }
