@@ -11,7 +11,9 @@ matrices T_i and the face terms K_k n_k recombined from the row, the double-laye
 weights normalized by their computed sum, and the 3D tangential stretches from the
 singular values of each face's gradient (the engine: ½√(‖F‖² + 2A/A⁰)), the stretch field
 as one least-squares solve for its level and slope on the raw centroids (the engine: the
-weighted mean, then the slope on centred and scaled centroids by a pseudo-inverse), the force
+weighted mean, then the slope on centred and scaled centroids by a pseudo-inverse), its
+bending share from the same solve with the Cayley components as further right-hand sides
+(the engine: one fit per component) and the curl read off the gradient matrix, the force
 and torque balance of the stretch increment as an SVD projection (the engine: a
 pseudo-inverse of the constraints' Gram matrix). Run: python3 reference.py (numpy only).
 """
@@ -91,6 +93,27 @@ def stretch_field(lam, centroids, area):
     return mean, np.clip(fitted - level, (lam - mean).min(), (lam - mean).max())
 
 
+def bending_share(lam, cay, centroids, area):
+    """The share of the stretch field's variation that the rotations confirm as bending
+    (docs/math.md#point-rotations): the rotation field linear in position fitted like the
+    stretch field to the faces' Cayley vectors cay (relative to R; rows of 3, 2D: (0, 0, c)),
+    ω ≈ 2c, the stretch gradient of bent fibres g_b = λ̄ ∇ × ω, and the least-squares factor
+    g·g_b/|g|² of the stretch field's gradient g towards it, limited to [0, 1] (0 when g = 0).
+    Here both fits in one least-squares solve with four right-hand sides on the raw
+    centroids, and the curl from the gradient matrix H[l, k] = ∂_k c_l."""
+    d = centroids.shape[1]
+    design = np.concatenate([np.ones((len(lam), 1)), centroids], 1) * np.sqrt(area)[:, None]
+    rhs = np.concatenate([lam[:, None], cay], 1) * np.sqrt(area)[:, None]
+    coef = np.linalg.lstsq(design, rhs, rcond=None)[0]
+    g = coef[1:, 0]
+    H = np.zeros((3, 3))
+    H[:, :d] = coef[1:, 1:].T
+    curl = np.array([H[2, 1] - H[1, 2], H[0, 2] - H[2, 0], H[1, 0] - H[0, 1]])[:d]
+    mean = (area * lam).sum() / area.sum()
+    gg = g @ g
+    return 0.0 if gg == 0 else float(np.clip(g @ (2 * mean * curl) / gg, 0, 1))
+
+
 def magnitude(eta, lam, nu, d):
     return 2 * (eta + nu / (1 - 2 * nu) * (eta + (d - 1) * lam))
 
@@ -150,6 +173,10 @@ def deform2(c):
     t = (R @ n0.T).T
     mids = 0.5 * (v0 + np.roll(v0, -1, 0))
     mean, var = stretch_field(lam_t, mids, L0)
+    # Cayley coordinates of the blended edge rotations relative to R: β tan(Δ/2).
+    n1 = normals(v1)
+    ce = np.array([[0, 0, beta * math.tan(wrap(angle(n0[k], n1[k]) - phi) / 2)] for k in range(n)])
+    var = var * bending_share(lam_t, ce, mids, L0)
     delta = magnitude(eta + var, np.full(n, mean), nu, 2) - magnitude(eta, lam, nu, 2)
     mbar = balance(magnitude(eta, lam, nu, 2), t, L0) + equilibrate(delta, n0, mids, L0)
     c1 = (1 - 2 * nu) / (4 * math.pi * (1 - nu))
@@ -225,10 +252,12 @@ def deform3(c):
     # Cayley vectors of the blended face rotations relative to R, area-averaged per vertex.
     acc = np.zeros((nv, 3))
     wsum = np.zeros(nv)
+    cf = np.zeros((len(F), 3))
     for k, (i, j, l) in enumerate(F):
         local = frame(v1[i], v1[j], v1[l]) @ frame(v0[i], v0[j], v0[l]).T
         w, x, y, z = quat_of(R.T @ local)
         ck = beta * np.array([x, y, z]) / max(w, 1e-9)
+        cf[k] = ck
         for m in (i, j, l):
             acc[m] += A0[k] * ck
             wsum[m] += A0[k]
@@ -262,6 +291,7 @@ def deform3(c):
         raise SystemExit(f"{c['name']}: bulging {c['bulging']} is not implemented by this reference")
     t = (R @ n0.T).T
     mean, var = stretch_field(lam_t, v0[F].mean(1), A0)
+    var = var * bending_share(lam_t, cf, v0[F].mean(1), A0)
     delta = magnitude(eta + var, np.full(len(F), mean), nu, 3) - magnitude(eta, lam, nu, 3)
     mbar = balance(magnitude(eta, lam, nu, 3), t, A0) + equilibrate(delta, n0, v0[F].mean(1), A0)
     c1 = (1 - 2 * nu) / (8 * math.pi * (1 - nu))

@@ -249,12 +249,15 @@ fn beta_zero_is_the_global_variant_and_the_mode_is_continuous() {
 /// `eta`) plus the increment of the stretch field, the `w`-weighted least-squares fit
 /// `λ̄ + g · (c − c̄)` to the tangential stretches `lambda` at β, whose variation `v_k` (limited
 /// to the range of `λ_j − λ̄`) is added to the normal stretch and whose mean `λ̄` replaces the
-/// tangential one: `δ_k = m(η̄_k + v_k, λ̄) − m(η̄_k, s)`, made the closest one in the
+/// tangential one, the variation scaled by the share that the faces' rotations (Cayley vectors
+/// `cay` relative to the global rotation, 2D `(0, 0, c)`) confirm as bending: the rotation
+/// field fitted likewise, `ω ≈ 2c`, `g_b = λ̄ ∇ × ω`, share `clamp(g · g_b / |g|², 0, 1)`:
+/// `δ_k = m(η̄_k + v_k, λ̄) − m(η̄_k, s)`, made the closest one in the
 /// `w`-weighted norm with zero net force `Σ w δ n` and torque `Σ w δ (c − c̄) × n`; here with
 /// unscaled centroid offsets (the engine: scaled by their RMS distance) and the library's
 /// pseudo-inverse.
 #[allow(clippy::too_many_arguments)]
-fn point_magnitudes(n: &[Vec<f64>], cen: &[Vec<f64>], w: &[f64], lambda: &[f64], eta: &[f64], balanced: &[f64], s: f64, nu: f64) -> Vec<f64> {
+fn point_magnitudes(n: &[Vec<f64>], cen: &[Vec<f64>], w: &[f64], lambda: &[f64], cay: &[[f64; 3]], eta: &[f64], balanced: &[f64], s: f64, nu: f64) -> Vec<f64> {
     let d = n[0].len();
     let nf = n.len();
     let total: f64 = w.iter().sum();
@@ -267,7 +270,17 @@ fn point_magnitudes(n: &[Vec<f64>], cen: &[Vec<f64>], w: &[f64], lambda: &[f64],
     let g = pinv_solve(&sm, &rhs);
     let lo = (0..nf).map(|k| lambda[k] - lbar).fold(0.0f64, f64::min);
     let hi = (0..nf).map(|k| lambda[k] - lbar).fold(0.0f64, f64::max);
-    let var: Vec<f64> = offs.iter().map(|x| (0..d).map(|i| g[i] * x[i]).sum::<f64>().clamp(lo, hi)).collect();
+    // ∂_k c_l, one least-squares solve per Cayley component.
+    let h: Vec<Vec<f64>> = (0..3)
+        .map(|l| {
+            let cm = (0..nf).map(|k| w[k] * cay[k][l]).sum::<f64>() / total;
+            pinv_solve(&sm, &(0..d).map(|i| (0..nf).map(|k| w[k] * (cay[k][l] - cm) * offs[k][i]).sum()).collect::<Vec<f64>>())
+        })
+        .collect();
+    let curl = if d == 2 { vec![h[2][1], -h[2][0]] } else { vec![h[2][1] - h[1][2], h[0][2] - h[2][0], h[1][0] - h[0][1]] };
+    let gg: f64 = g.iter().map(|x| x * x).sum();
+    let share = if gg > 0.0 { ((0..d).map(|i| g[i] * 2.0 * lbar * curl[i]).sum::<f64>() / gg).clamp(0.0, 1.0) } else { 0.0 };
+    let var: Vec<f64> = offs.iter().map(|x| share * (0..d).map(|i| g[i] * x[i]).sum::<f64>().clamp(lo, hi)).collect();
     let delta: Vec<f64> = (0..nf).map(|k| mag(eta[k] + var[k], lbar) - mag(eta[k], s)).collect();
     let cons: Vec<Vec<f64>> = (0..nf)
         .map(|k| {
@@ -346,8 +359,9 @@ fn kernel_matches_the_per_point_formula_3d() {
         let (nv, nf) = (cage.len(), cage.faces.len());
         let n0 = cage.normals_of(&cage.verts);
         let (fn0, fc) = faces3(&cage);
-        let mags = point_magnitudes(&fn0, &fc, &cage.areas_of(&cage.verts), &pose.lambda, &global.eta, &global.balanced, global.similarity.scale, nu);
         let r = pose.similarity.rotation;
+        let cay: Vec<[f64; 3]> = pose.face_rotation.iter().map(|q| cayley_vector(r.conjugate() * *q).to_array()).collect();
+        let mags = point_magnitudes(&fn0, &fc, &cage.areas_of(&cage.verts), &pose.lambda, &cay, &global.eta, &global.balanced, global.similarity.scale, nu);
         for i in 0..c.count {
             let row = c.row(i);
             let q: Vec<f64> = (0..nv).map(|j| row[9 * j] + row[9 * j + 1] + row[9 * j + 2]).collect();
@@ -384,8 +398,9 @@ fn kernel_matches_the_per_point_formula_2d() {
         let nv = cage.len();
         let n0 = cage.normals_of(&cage.verts);
         let (fn0, fc) = faces2(&cage);
-        let mags = point_magnitudes(&fn0, &fc, &cage.lengths_of(&cage.verts), &pose.lambda, &global.eta, &global.balanced, global.similarity.scale, nu);
         let phi = pose.similarity.angle;
+        let cay: Vec<[f64; 3]> = pose.edge_angle.iter().map(|a| [0.0, 0.0, (0.5 * (a - phi)).tan()]).collect();
+        let mags = point_magnitudes(&fn0, &fc, &cage.lengths_of(&cage.verts), &pose.lambda, &cay, &global.eta, &global.balanced, global.similarity.scale, nu);
         for i in 0..c.count {
             let row = c.row(i);
             let q: Vec<f64> = (0..nv).map(|j| row[4 * j] + row[4 * j + 1]).collect();
@@ -530,6 +545,60 @@ fn magnitudes_stay_within_the_range_of_the_pose_stretches() {
         let (mean, var) = stretch_field(&arms, &w, &random);
         let (lo, hi) = random.iter().fold((f64::MAX, f64::MIN), |(a, b), l| (a.min(l - mean), b.max(l - mean)));
         prop_assert!(var.iter().all(|v| *v >= lo - 1e-15 && *v <= hi + 1e-15), "{n2}: a variation outside [{lo}, {hi}]: {var:?}");
+        Ok(())
+    });
+}
+
+/// The bending share (docs/math.md#point-rotations) on random cages' face centroids, for a
+/// stretch linear in position `l₀ + g₀ · x` (so `λ̄ = l₀`, `g = g₀`): rotations whose field
+/// has the curl of bent fibres times `κ`, `ω = κ (l₀)⁻¹ · ½ (g₀ × x)` (2D: `κ (l₀)⁻¹ (g₀ × x)_z`), give
+/// the share `κ` limited to `[0, 1]`, whatever curl-free field (a constant, in 3D also a
+/// symmetric gradient) is added to them; rotations that do not vary give 0, and scaling the stretches
+/// changes nothing.
+#[test]
+fn bending_share_is_the_part_of_the_stretch_gradient_the_rotations_explain() {
+    use somigliana_core::deform::corotation::bending_share;
+    let input = (cage2(), cage3(), -1.0f64..2.0, prop::collection::vec(-1.0f64..1.0, 3), prop::collection::vec(-1.0f64..1.0, 9), 0.5f64..2.0, 0.1f64..10.0);
+    check("point rotations: the bending share", 48, input, |((n2, c2), (n3, c3), kappa, g0, m, l0, scale)| {
+        let sym = |i: usize, j: usize| 0.5 * (m[3 * i + j] + m[3 * j + i]);
+        let want = kappa.clamp(0.0, 1.0);
+        let g3 = DVec3::new(g0[0], g0[1], g0[2]);
+        prop_assume!(g3.truncate().length() > 0.1);
+        let (_, fc2) = faces2(&c2);
+        let (_, fc3) = faces3(&c3);
+        for (name, cen, w) in [(&n2, fc2, c2.lengths_of(&c2.verts)), (&n3, fc3, c3.areas_of(&c3.verts))] {
+            let d = cen[0].len();
+            let total: f64 = w.iter().sum();
+            let centre: Vec<f64> = (0..d).map(|i| cen.iter().zip(&w).map(|(c, a)| a * c[i]).sum::<f64>() / total).collect();
+            let x: Vec<DVec3> = cen.iter().map(|c| DVec3::new(c[0] - centre[0], c[1] - centre[1], if d == 3 { c[2] - centre[2] } else { 0.0 })).collect();
+            let g = if d == 2 { DVec3::new(g3.x, g3.y, 0.0) } else { g3 };
+            let lambda: Vec<f64> = x.iter().map(|p| l0 + g.dot(*p)).collect();
+            // ω = 2c with curl κ g / l₀: c = κ/(4 l₀) g × x (2D: κ/(2 l₀) (g × x)_z), plus a curl-free part.
+            let cay: Vec<[f64; 3]> = x
+                .iter()
+                .map(|p| {
+                    let bent = g.cross(*p) * (kappa / (if d == 2 { 2.0 } else { 4.0 } * l0));
+                    let free = DVec3::new((0..3).map(|j| sym(0, j) * p[j]).sum(), (0..3).map(|j| sym(1, j) * p[j]).sum(), (0..3).map(|j| sym(2, j) * p[j]).sum()) + 0.3;
+                    // In 2D only a constant is free of curl.
+                    let c = bent + if d == 2 { DVec3::splat(0.3) } else { free };
+                    if d == 2 { [0.0, 0.0, c.z] } else { c.to_array() }
+                })
+                .collect();
+            let share = |lam: &[f64], cay: &[[f64; 3]]| if d == 2 {
+                let a: Vec<[f64; 2]> = x.iter().map(|p| [p.x, p.y]).collect();
+                bending_share(&a, &w, lam, cay)
+            } else {
+                let a: Vec<[f64; 3]> = x.iter().map(|p| p.to_array()).collect();
+                bending_share(&a, &w, lam, cay)
+            };
+            let got = share(&lambda, &cay);
+            prop_assert!((got - want).abs() < 1e-9, "{name}: share {got} for κ {kappa}");
+            let scaled: Vec<f64> = lambda.iter().map(|l| scale * l).collect();
+            prop_assert!((share(&scaled, &cay) - got).abs() < 1e-9, "{name}: scaling the stretches by {scale} changes the share");
+            let still = vec![[0.1, -0.2, 0.3]; x.len()];
+            let none = share(&lambda, &still);
+            prop_assert!(none.abs() < 1e-12, "{name}: rotations that do not vary confirm a share {none}");
+        }
         Ok(())
     });
 }

@@ -11,7 +11,8 @@
 //!
 //! `m̄_k` the global variant's balanced magnitudes plus the increment of the pose's stretch
 //! field (the stretch linear in position fitted to the tangential stretches `λ_k` of step 4
-//! at β: its mean along every face, its variation across the faces as normal stretch),
+//! at β: its mean along every face, its variation across the faces as normal stretch, in
+//! the share that the faces' rotations confirm as bending),
 //! balanced in force and torque, with no per-point solve (`Σ_i P T_i Pᵀ = I`). With `P = R S` and `y_i = Rᵀ(ṽ_i − c)`,
 //! `Σ_i T_i Sᵀ y_i = Σ_{a,b} S_ab Z_ab` with `Z_ab = Σ_i T_i e_b (y_i)_a`, which is linear in
 //! the stored row. So the coefficients are `d` face columns (the face coefficients of the β = 0
@@ -68,7 +69,8 @@ pub fn rotation_of_vector(c: DVec3) -> DMat3 {
 /// The point mode's magnitudes (docs/math.md#point-rotations): the global variant's balanced
 /// magnitudes (`global`, the pose at β = 0) plus the increment of the stretches read from
 /// the pose's stretch field (`stretch_field`): every face's tangential stretch becomes the
-/// mean `λ̄` and its normal stretch gains the field's variation `v_k`, so
+/// mean `λ̄` and its normal stretch gains the field's variation `v_k` times the bending
+/// share of the face rotations (`bending_share`), so
 /// `δ_k = m(η̄_k + v_k, λ̄) − m(η̄_k, s)` with step 5's `m` and the global variant's normal
 /// stretches `η̄_k`, balanced in force and torque (`balance_increment`).
 pub fn point_magnitudes2(cage: &Cage2, pose: &Pose2, global: &Pose2, nu: f64) -> Vec<f64> {
@@ -83,7 +85,9 @@ pub fn point_magnitudes2(cage: &Cage2, pose: &Pose2, global: &Pose2, nu: f64) ->
         .collect();
     let arms = arms(&mid, &len0);
     let cons: Vec<[f64; 3]> = (0..n).map(|k| [n0[k].x, n0[k].y, arms[k][0] * n0[k].y - arms[k][1] * n0[k].x]).collect();
-    let delta = increments(2, &arms, &len0, &pose.lambda, &global.lambda, nu);
+    let phi = pose.similarity.angle;
+    let cay: Vec<[f64; 3]> = pose.edge_angle.iter().map(|a| [0.0, 0.0, cayley_scalar(a - phi)]).collect();
+    let delta = increments(2, &arms, &len0, &pose.lambda, &cay, &global.lambda, nu);
     balance_increment(&cons, &len0, &delta, &global.balanced)
 }
 
@@ -99,7 +103,9 @@ pub fn point_magnitudes3(cage: &Cage3, pose: &Pose3, global: &Pose3, nu: f64) ->
             [n0[k].x, n0[k].y, n0[k].z, t.x, t.y, t.z]
         })
         .collect();
-    let delta = increments(3, &arms, &a0, &pose.lambda, &global.lambda, nu);
+    let rel = pose.similarity.rotation.conjugate();
+    let cay: Vec<[f64; 3]> = pose.face_rotation.iter().map(|q| cayley_vector(rel * *q).to_array()).collect();
+    let delta = increments(3, &arms, &a0, &pose.lambda, &cay, &global.lambda, nu);
     balance_increment(&cons, &a0, &delta, &global.balanced)
 }
 
@@ -137,10 +143,55 @@ pub fn stretch_field<const D: usize>(arms: &[[f64; D]], w: &[f64], lambda: &[f64
 /// `c = ν/(1 − 2ν)`, with the stretch field's mean `λ̄` and variations `v_k` of the pose's
 /// tangential stretches `lambda` and the global variant's tangential stretches
 /// `λ^g_k = s` (step 5 with 2μ = 2; η̄ cancels).
-fn increments<const D: usize>(dim: usize, arms: &[[f64; D]], w: &[f64], lambda: &[f64], global: &[f64], nu: f64) -> Vec<f64> {
+fn increments<const D: usize>(dim: usize, arms: &[[f64; D]], w: &[f64], lambda: &[f64], cay: &[[f64; 3]], global: &[f64], nu: f64) -> Vec<f64> {
     let c = nu / (1.0 - 2.0 * nu);
     let (mean, var) = stretch_field(arms, w, lambda);
-    var.iter().zip(global).map(|(v, g)| 2.0 * ((1.0 + c) * v + c * (dim - 1) as f64 * (mean - g))).collect()
+    let share = bending_share(arms, w, lambda, cay);
+    var.iter().zip(global).map(|(v, g)| 2.0 * ((1.0 + c) * share * v + c * (dim - 1) as f64 * (mean - g))).collect()
+}
+
+/// The `w`-weighted least-squares fit `a + g · x̂` of `values` at the points `arms` (whose
+/// weighted mean is zero): the weighted mean `a` and `g = S⁺ Σ_k w_k (values_k − a) x̂_k`.
+fn linear_fit<const D: usize>(arms: &[[f64; D]], w: &[f64], values: &[f64]) -> (f64, [f64; D]) {
+    let total: f64 = w.iter().sum();
+    let mean = values.iter().zip(w).map(|(l, wk)| wk * l).sum::<f64>() / total;
+    let mut s = [[0.0; D]; D];
+    let mut r = [0.0; D];
+    for (k, x) in arms.iter().enumerate() {
+        for i in 0..D {
+            r[i] += w[k] * (values[k] - mean) * x[i];
+            for j in 0..D {
+                s[i][j] += w[k] * x[i] * x[j];
+            }
+        }
+    }
+    let si = sym_pinv(s);
+    (mean, std::array::from_fn(|i| (0..D).map(|j| si[i][j] * r[j]).sum()))
+}
+
+/// The share of the stretch field's variation that the pose's rotations confirm as bending
+/// (docs/math.md#point-rotations): the rotation field linear in position fitted like the
+/// stretch field to the faces' Cayley vectors `cay` relative to the global rotation
+/// (2D: `(0, 0, tan(Δ_k/2))`), whose rotation vector `ω ≈ 2c` gives the stretch gradient of
+/// bent fibres `g_b = λ̄ ∇ × ω` (2D: `λ̄ (∂_y ω, −∂_x ω)`); the share is the least-squares
+/// factor `g · g_b / |g|²` of the stretch field's gradient `g` towards it, limited to
+/// `[0, 1]`, and 0 where the field has no variation.
+pub fn bending_share<const D: usize>(arms: &[[f64; D]], w: &[f64], lambda: &[f64], cay: &[[f64; 3]]) -> f64 {
+    let (mean, g) = linear_fit(arms, w, lambda);
+    // h[l][k] = ∂_k c_l.
+    let h: [[f64; D]; 3] = std::array::from_fn(|l| linear_fit(arms, w, &cay.iter().map(|c| c[l]).collect::<Vec<_>>()).1);
+    let curl: Vec<f64> = if D == 2 { vec![h[2][1], -h[2][0]] } else { vec![h[2][1] - h[1][2], h[0][2] - h[2][0], h[1][0] - h[0][1]] };
+    let gg: f64 = g.iter().map(|x| x * x).sum();
+    if gg <= 0.0 {
+        return 0.0;
+    }
+    let dot: f64 = g.iter().zip(&curl).map(|(a, b)| a * 2.0 * mean * b).sum();
+    let share = dot / gg;
+    if share.is_nan() {
+        0.0
+    } else {
+        share.clamp(0.0, 1.0)
+    }
 }
 
 /// The face centroids' offsets from their `w`-weighted mean, over their weighted RMS length,
