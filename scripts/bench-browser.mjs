@@ -7,8 +7,8 @@
 // Cases: the horse at ../shared/data/horse when present (skipped cleanly when absent) and the
 // project's largest model (public/models/star). The page is web/demo/bench.html built for
 // production (vite build; the library and the worker bundled as a deployed page ships them) and
-// served by vite preview on 127.0.0.1; the editor's section and other sections use the dev
-// server. The case files are served to the pages under /bench-data/ by this script.
+// served by vite preview on 127.0.0.1, and so is the editor (index.html) of the editor's section;
+// other sections use the dev server. The case files are served to the pages under /bench-data/ by this script.
 //
 // Sections in other modules. After its own measurements this script imports, when the file
 // exists, each module of SECTIONS (e.g. scripts/bench-browser-gpu.mjs) and calls its export
@@ -69,7 +69,7 @@ const cases = benchCases(root, say);
 const vite = await startVite(root);
 const stopVite = () => vite.child.kill('SIGTERM');
 process.on('exit', stopVite);
-const built = await startBuiltBench(root);
+const built = await startBuiltBench(root, ['bench', 'index']);
 const browser = await chromium.launch({ executablePath: ensureBrowser(), args: CHROMIUM_ARGS, headless: true });
 const context = await browser.newContext();
 await serveCases(context, cases);
@@ -208,12 +208,15 @@ for (const c of cases) {
 await page.close();
 
 // ---------------------------------------------------------------- the editor's precompute beside the pool's
-// The editor (index.html) computes a model's coordinates with a DeformerPool of prestarted
-// workers while it keeps drawing; with its frames light during the precompute (only the
+// The editor (index.html, built for production as the bench page is: on the dev server its
+// worker loads as source modules and its precompute read 80-100 ms longer) computes a model's
+// coordinates with a DeformerPool of prestarted workers while it keeps drawing; with its frames light during the precompute (only the
 // progress bar moves) its figure should be the pool's on the bench page, which draws nothing.
 // Measured on the star (a model the editor lists; the horse needs an import), each round in a
 // fresh browser context (an empty IndexedDB, so that the editor computes instead of reading),
-// alternating with the bench page's prestarted pool on the same points.
+// alternating with the bench page's prestarted pool on the same points. The editor's figure is
+// its status line's (its cache key, the IndexedDB lookup and DeformerPool.create); the page's
+// performance measures (coordcache.ts) split it, and `compute` is the interval the pool's is.
 const star = cases.find((c) => c.id === 'star');
 if (star && !skip.has('editor')) try {
   const editorRun = async () => {
@@ -221,21 +224,29 @@ if (star && !skip.has('editor')) try {
     const ed = await ctx.newPage();
     const errors = [];
     ed.on('pageerror', (e) => errors.push(e.message));
-    await ed.goto(new URL('index.html', vite.url).href);
+    await ed.goto(new URL('index.html', built.url).href);
     await ed.waitForFunction(() => window.__editor?.ready === true, null, { timeout: 120_000 }).catch((e) => {
       throw new Error(`the editor did not load: ${errors.join('; ') || e.message}`);
     });
     // The start-up model's coordinates go to IndexedDB after its precompute (the workers
     // serialize them, the page writes tens of MB): let that finish before the clock starts.
     await ed.waitForFunction(() => window.__coordCache?.stored >= 1, null, { timeout: 20_000 }).catch(() => undefined);
-    await ed.evaluate(() => window.__editor.settled());
+    await ed.evaluate(() => {
+      performance.clearMeasures();
+      return window.__editor.settled();
+    });
     const model = ed.locator('.lil-controller').filter({ has: ed.locator('.lil-name', { hasText: /^model/ }) }).locator('select');
     await model.selectOption({ label: 'star' });
-    await ed.waitForFunction(() => window.__editor.model === 'star' && Number.isFinite(window.__editor.precomputeMs('somigliana')), null, { timeout: 120_000 });
+    // Polled by a timer: playwright's default polls every animation frame, and those frames (a
+    // commit each, compositor and GPU-process work) ran on the workers' cores during the editor's
+    // precompute only, the bench page's pool being awaited without polling.
+    await ed.waitForFunction(() => window.__editor.model === 'star' && Number.isFinite(window.__editor.precomputeMs('somigliana')), null, { timeout: 120_000, polling: 100 });
     const ms = await ed.evaluate(() => window.__editor.precomputeMs('somigliana'));
     const points = await ed.evaluate(() => window.__editor.meshPositions().length / 3);
+    // The last of each of cachedPool's measures: this precompute's steps.
+    const steps = await ed.evaluate(() => Object.fromEntries(performance.getEntriesByType('measure').filter((e) => e.name.startsWith('coordinates: ')).map((e) => [e.name.slice(13), e.duration])));
     await ctx.close();
-    return { ms, points };
+    return { ms, points, steps };
   };
   const editorRounds = [];
   // As above, each round measures both twice in mirrored order (pool, editor, editor, pool) and keeps the faster.
@@ -249,22 +260,30 @@ if (star && !skip.has('editor')) try {
     const ed2 = await editorRun();
     const pool2 = await poolRun();
     await bp.close();
-    const editorMs = Math.min(ed1.ms, ed2.ms);
+    const ed = ed1.ms <= ed2.ms ? ed1 : ed2;
+    const editorMs = ed.ms;
     const poolMs = Math.min(pool1, pool2);
     const editorPoints = ed1.points;
     // Per point: the editor computes every mesh vertex, the bench page those inside the cage.
-    editorRounds.push({ editorMs, editorPoints, poolMs, poolPoints: star.points, ratio: editorMs / editorPoints / (poolMs / star.points), runs: { editor: [ed1.ms, ed2.ms], pool: [pool1, pool2] } });
+    const perPoint = (ms) => ms / editorPoints / (poolMs / star.points);
+    editorRounds.push({ editorMs, editorPoints, poolMs, poolPoints: star.points, steps: ed.steps, ratio: perPoint(editorMs), computeRatio: perPoint(ed.steps.compute ?? NaN), runs: { editor: [ed1.ms, ed2.ms], pool: [pool1, pool2] } });
   }
   const editor = {
     model: 'star',
     editorOverPool: median(editorRounds.map((x) => x.ratio)),
+    /** DeformerPool.create alone in the editor (no cache key or lookup) over the pool's: the same interval on both sides. */
+    computeOverPool: median(editorRounds.map((x) => x.computeRatio)),
+    measured: 'both built for production; the editor whole (cache key, IndexedDB lookup, DeformerPool.create), the pool DeformerPool.create',
     target: EDITOR_TARGET,
     ms: { editor: Math.min(...editorRounds.map((x) => x.editorMs)), pool: Math.min(...editorRounds.map((x) => x.poolMs)) },
     rounds: editorRounds,
   };
   results.editor = editor;
-  say(`\neditor (index.html), star, ${editorRounds[0].editorPoints} points: precompute ${editor.ms.editor.toFixed(0)} ms; the bench page's prestarted pool of ${workers} on ${star.points} points ${editor.ms.pool.toFixed(0)} ms`);
-  say(`editorOverPool       ${editor.editorOverPool.toFixed(3).padStart(9)}   ≤ ${String(EDITOR_TARGET[1]).padEnd(6)} ${target(editor.editorOverPool, ...EDITOR_TARGET)}   (per point; median of ${editorRounds.length} round(s), each the faster of two)`);
+  const fastest = editorRounds.reduce((a, x) => (x.editorMs < a.editorMs ? x : a));
+  const step = (k) => (fastest.steps[k] ?? NaN).toFixed(0);
+  say(`\neditor (index.html), star, ${editorRounds[0].editorPoints} points, both pages built for production: precompute ${editor.ms.editor.toFixed(0)} ms (cache key ${step('key')}, IndexedDB lookup ${step('lookup')}, DeformerPool.create ${step('compute')}); the bench page's prestarted pool of ${workers} on ${star.points} points ${editor.ms.pool.toFixed(0)} ms (DeformerPool.create)`);
+  say(`editorOverPool       ${editor.editorOverPool.toFixed(3).padStart(9)}   ≤ ${String(EDITOR_TARGET[1]).padEnd(6)} ${target(editor.editorOverPool, ...EDITOR_TARGET)}   the editor's whole precompute (per point; median of ${editorRounds.length} round(s), each the faster of two)`);
+  say(`computeOverPool      ${editor.computeOverPool.toFixed(3).padStart(9)}   (DeformerPool.create on both sides, the same interval)`);
 } catch (e) {
   say(`\neditor section failed: ${e.message}`);
   results.editor = { error: e.message };

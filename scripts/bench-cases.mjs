@@ -56,20 +56,21 @@ export function startVite(root) {
 }
 
 /**
- * Builds the bench page (web/demo/bench.html) for production, as a deployed page ships it (the
- * library and the pool's worker each one bundled module), into a temporary folder, and serves it
+ * Builds the bench page (web/demo/bench.html), or the pages of web/demo named in `pages` (e.g.
+ * ['bench', 'index']), for production, as a deployed page ships it (the library and the pool's
+ * worker each one bundled module), into a temporary folder, and serves it
  * with `vite preview` on 127.0.0.1; resolves to { url, close() }. The dev server instead loads
  * the worker as its ten source modules, revalidated on every start: 40-65 ms of a worker's
  * start-up that no built page pays.
  */
-export async function startBuiltBench(root) {
+export async function startBuiltBench(root, pages = ['bench']) {
   const { build, loadConfigFromFile, preview } = await import('vite');
   const { mkdtempSync, rmSync } = await import('node:fs');
   const { tmpdir } = await import('node:os');
   const outDir = mkdtempSync(join(tmpdir(), 'somigliana-bench-'));
   const loaded = await loadConfigFromFile({ command: 'build', mode: 'production' }, join(root, 'vite.config.ts'));
   const config = { ...loaded.config, configFile: false, logLevel: 'warn' };
-  config.build = { ...config.build, outDir, emptyOutDir: true, rolldownOptions: { input: { bench: join(root, 'web', 'demo', 'bench.html') } } };
+  config.build = { ...config.build, outDir, emptyOutDir: true, rolldownOptions: { input: Object.fromEntries(pages.map((p) => [p, join(root, 'web', 'demo', `${p}.html`)])) } };
   // Removed on exit too (a failed run, or a close that does not settle, leaves nothing behind).
   const remove = () => rmSync(outDir, { recursive: true, force: true });
   process.on('exit', remove);

@@ -178,8 +178,14 @@ export async function cachedPool(
   options: PoolOptions & { method: Method },
 ): Promise<DeformerPool> {
   const precision = options.precision ?? 'f32';
+  // Each step as a performance measure (`coordinates: key` etc.), so that a profile or the
+  // browser benchmark can attribute the precompute's wall time.
+  const t0 = performance.now();
   const key = await coordinateKey(points, cage.positions, cage.faces, options.method, precision).catch(() => null);
+  const t1 = performance.now();
+  performance.measure('coordinates: key', { start: t0, end: t1 });
   const stored = key ? await cache.get(key).catch(() => null) : null;
+  performance.measure('coordinates: lookup', { start: t1 });
   if (key && stored) {
     try {
       const pool = await DeformerPool.create(cage, points, { ...options, stored });
@@ -192,7 +198,9 @@ export async function cachedPool(
       await cache.delete(key).catch(() => undefined);
     }
   }
+  const t2 = performance.now();
   const pool = await DeformerPool.create(cage, points, options);
+  performance.measure('coordinates: compute', { start: t2 });
   cacheCounters.computed++;
   if (key) {
     pool
