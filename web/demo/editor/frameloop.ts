@@ -1,6 +1,7 @@
 // The editor's frame loop: at most one deformation in flight (both views' pools at once, each
-// view's own time), a redraw only when something changed, the status line refreshed while idle,
-// and `calm` for whoever waits until the result is on screen.
+// view's own time), a redraw only when something changed, no animation frames while a
+// precompute runs with nothing to draw, the status line refreshed while idle, and `calm` for
+// whoever waits until the result is on screen.
 import { frameCamera, updateHud } from './display.ts';
 import type { Editor } from './editor.ts';
 import { showError } from './page.ts';
@@ -66,6 +67,17 @@ export class FrameLoop {
   start(): void {
     const ed = this.ed;
     const tick = (now: number): void => {
+      // While a precompute runs and nothing waits to be drawn or deformed, no animation frames: each is
+      // main-thread, compositor and GPU-process work on the cores the workers compute on. The
+      // loop looks again in 50 ms (the progress bar moves by itself, the status line every 500).
+      if (ed.precompute.busy && !ed.needsRender && !this.inFlight && !(this.dirty && ed.precompute.get(ed.method))) {
+        if (now - this.hudAt > 500) {
+          updateHud(ed, 0);
+          this.hudAt = now;
+        }
+        setTimeout(() => tick(performance.now()), 50);
+        return;
+      }
       requestAnimationFrame(tick);
       if (this.dirty && !this.inFlight) this.runDeform();
       const resized = ed.viewA.resize() || (ed.viewB?.resize() ?? false);

@@ -130,13 +130,14 @@ export class Precompute {
       this.running++;
       const n = model.mesh.positions.length / 3;
       // Light while the workers compute: a progress message updates the bar (at most every
-      // 50 ms) and the status line's figure, and asks for no frame; the scene is drawn again
-      // when the job ends (`changed` in the finally below).
+      // 200 ms: each update is a frame of the page, composited on the workers' cores) and the
+      // status line's figure, and asks for no frame; the scene is drawn again when the job ends
+      // (`changed` in the finally below).
       let shownAt = -Infinity;
       const show = (done: number): void => {
         this.current = { method, done, n };
         const now = performance.now();
-        if (now - shownAt < 50 && done < n) return;
+        if (now - shownAt < 200 && done < n) return;
         shownAt = now;
         ui.progressBar.value = done / n;
         ui.progressText.textContent = `${METHOD_NAMES[method]} coordinates: ${done.toLocaleString('en')} / ${n.toLocaleString('en')} points`;
