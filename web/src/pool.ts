@@ -92,6 +92,12 @@ interface Shard {
   end: number;
 }
 
+/** The workers a pool uses when not told: one per core, at most 8 (4 where the core count is unknown). */
+function defaultWorkers(): number {
+  const hw = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 4;
+  return Math.min(hw, 8);
+}
+
 function newWorker(): Worker {
   return new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' });
 }
@@ -148,8 +154,7 @@ export class DeformerPool {
     const pts = Float64Array.from(points);
     if (pts.length % 3 !== 0) throw new SomiglianaError('bad-argument', `${C}: ${pts.length} numbers is not xyz per point`);
     const n = pts.length / 3;
-    const hw = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 4;
-    const want = options.workers ?? Math.min(hw, 8);
+    const want = options.workers ?? defaultWorkers();
     const stored = options.stored;
     if (stored && (stored.length === 0 || !stored.every((b) => b instanceof Uint8Array))) {
       throw new SomiglianaError('bad-argument', `${C}: stored must be one Uint8Array per shard`);
@@ -246,8 +251,7 @@ export class DeformerPool {
    * `DeformerPool.releasePrestarted()` terminates those still waiting.
    */
   static async prestart(workers?: number, options: { wasm?: PoolOptions['wasm'] } = {}): Promise<void> {
-    const hw = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 4;
-    const want = Math.max(0, Math.floor(workers ?? Math.min(hw, 8)) - idle.length);
+    const want = Math.max(0, Math.floor(workers ?? defaultWorkers()) - idle.length);
     const wasm = await workerWasm(options.wasm);
     await Promise.all(
       Array.from({ length: want }, () => {
