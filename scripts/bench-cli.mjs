@@ -76,6 +76,21 @@ function cli(root, args) {
   return { ...JSON.parse(out), processMs: performance.now() - t0 };
 }
 
+/**
+ * `deform` with `args` on 1 thread and on `all`, in an order that alternates with the round `r`
+ * (so that a drift of this shared machine's speed does not favour one), writing `${out}1.obj`
+ * and `${out}n.obj`; returns { one, many }.
+ */
+function alternate(root, args, all, r, out) {
+  const run = (threads, name) => cli(root, [...args, '--threads', String(threads), '--out', `${out}${name}.obj`]);
+  if (r % 2 === 0) {
+    const one = run(1, '1');
+    return { one, many: run(all, 'n') };
+  }
+  const many = run(all, 'n');
+  return { one: run(1, '1'), many };
+}
+
 /** The same, `count` copies at once (each with its own `--out`); `processMs`: until the last has exited. */
 async function cliTogether(root, count, args, out) {
   const run = promisify(execFile);
@@ -106,11 +121,7 @@ export async function benchCli({ root, lib, say, quick }) {
       // the whole process, each copy with its own start).
       for (let r = 0; r < rounds; r++) {
         // Which goes first alternates too, so that a drift does not favour one.
-        const first = r % 2 === 0 ? '1' : String(all);
-        const out = {};
-        for (const t of [first, first === '1' ? String(all) : '1']) out[t] = cli(root, [...base, '--threads', t, '--out', join(dir, t === '1' ? 'h1.obj' : 'hn.obj')]);
-        const one = out['1'];
-        const many = out[String(all)];
+        const { one, many } = alternate(root, base, all, r, join(dir, 'h'));
         const copies = await cliTogether(root, all, [...base, '--threads', '1'], join(dir, 'copy'));
         // The one-thread run's serial start (Node's start, the imports, the wasm and the cage,
         // before any chunk can be computed) with the rest sped up as much as the copies' was:
@@ -199,10 +210,7 @@ export async function benchCli({ root, lib, say, quick }) {
     const mruns = [];
     // 1 thread and every core alternate, as on the horse (fewer rounds: some 30 s each).
     for (let r = 0; r < mrounds; r++) {
-      const first = r % 2 === 0 ? '1' : String(all);
-      const out = {};
-      for (const t of [first, first === '1' ? String(all) : '1']) out[t] = cli(root, [...margs, '--threads', t, '--out', join(dir, t === '1' ? 'm1.obj' : 'mn.obj')]);
-      mruns.push({ one: out['1'], many: out[String(all)] });
+      mruns.push(alternate(root, margs, all, r, join(dir, 'm')));
     }
     const msame = readFileSync(join(dir, 'm1.obj')).equals(readFileSync(join(dir, 'mn.obj')));
     const mRatios = mruns.map((r) => r.one.processMs / r.many.processMs);
