@@ -172,9 +172,9 @@ for (const c of cases) {
       node: best('node'), chromiumMain: best('main'), chromiumOneWorker: best('one'), chromiumPool: best('all'),
       chromiumOneWorkerPrestarted: best('oneWarm'), chromiumPoolPrestarted: best('allWarm'), startupOneWorker: best('startOne'), startupPool: best('startAll'),
     },
-    /** The same ratios with each worker's start-up (no points) taken off: what the compute itself gives. */
     /** Two pages' one-worker pools of all the points at once: 2·(one worker) / (the slower of the two), what two independent whole jobs got (each faults in all the rows' memory, twice the pool's). */
     independentSpeedup: median(perRound.map((x) => x.independent)),
+    /** The same ratios with each worker's start-up (no points) taken off: what the compute itself gives. */
     lessStartup: {
       chromiumOverNode: median(perRound.map((x) => (x.one - x.startOne) / x.node)),
       poolSpeedup: median(perRound.map((x) => (x.one - x.startOne) / (x.all - x.startAll))),
