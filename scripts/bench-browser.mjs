@@ -96,8 +96,7 @@ const workers = Math.max(2, Math.min(hw, 8));
 const rounds = Number(process.argv.find((a) => a.startsWith('--rounds='))?.slice(9) ?? (quick ? 1 : 3));
 say(`Chromium ${browser.version()} (headless), Node ${process.version}; ${cpus().length} CPUs; pool of ${workers} workers; ${rounds} round(s), Node and Chromium alternating, each variant twice per round in mirrored order (the faster kept)`);
 say('precompute on the bench page built for production (vite build, vite preview): the worker is one bundled module, as deployed');
-// The speed-up needs the cores to itself: another process's load shows here (a steady load of
-// one core on two caps the pool of two near 1.3).
+// The speed-up needs the cores to itself: another process's load shows here.
 results.machine.loadBefore = loadavg()[0];
 say(`load average before: ${results.machine.loadBefore.toFixed(2)} (1 min)`);
 
@@ -209,7 +208,7 @@ await page.close();
 
 // ---------------------------------------------------------------- the editor's precompute beside the pool's
 // The editor (index.html, built for production as the bench page is: on the dev server its
-// worker loads as source modules and its precompute read 80-100 ms longer) computes a model's
+// worker loads as source modules, which lengthens its precompute) computes a model's
 // coordinates with a DeformerPool of prestarted workers while it keeps drawing; with its frames light during the precompute (only the
 // progress bar moves) its figure should be the pool's on the bench page, which draws nothing.
 // Measured on the star (a model the editor lists; the horse needs an import), each round in a

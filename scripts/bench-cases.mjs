@@ -60,8 +60,8 @@ export function startVite(root) {
  * ['bench', 'index']), for production, as a deployed page ships it (the library and the pool's
  * worker each one bundled module), into a temporary folder, and serves it
  * with `vite preview` on 127.0.0.1; resolves to { url, close() }. The dev server instead loads
- * the worker as its ten source modules, revalidated on every start: 40-65 ms of a worker's
- * start-up that no built page pays.
+ * the worker as its source modules, revalidated on every start: a part of a worker's start-up
+ * that no built page pays.
  */
 export async function startBuiltBench(root, pages = ['bench']) {
   const { build, loadConfigFromFile, preview } = await import('vite');
