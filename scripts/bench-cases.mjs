@@ -56,14 +56,14 @@ export function startVite(root) {
 }
 
 /**
- * Builds the bench page (web/demo/bench.html), or the pages of web/demo named in `pages` (e.g.
- * ['bench', 'index']), for production, as a deployed page ships it (the library and the pool's
- * worker each one bundled module), into a temporary folder, and serves it
+ * Builds the pages of web/demo named in `pages` (e.g. ['bench', 'index'] for bench.html and
+ * index.html) for production, as a deployed page ships them (the library and the pool's
+ * worker each one bundled module), into a temporary folder, and serves them
  * with `vite preview` on 127.0.0.1; resolves to { url, close() }. The dev server instead loads
  * the worker as its source modules, revalidated on every start: a part of a worker's start-up
  * that no built page pays.
  */
-export async function startBuiltBench(root, pages = ['bench']) {
+export async function startBuiltBench(root, pages) {
   const { build, loadConfigFromFile, preview } = await import('vite');
   const { mkdtempSync, rmSync } = await import('node:fs');
   const { tmpdir } = await import('node:os');
