@@ -98,13 +98,11 @@ if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
   const say = (s) => !json && process.stdout.write(`${s}\n`);
   const cases = benchCases(root, say);
   const vite = await startVite(root);
-  const stop = () => vite.child.kill('SIGTERM');
-  process.on('exit', stop);
   const baseUrl = vite.url;
   try {
     const r = await benchBrowser({ root, quick, json, say, baseUrl, cases, serveCases: (c) => serveCases(c, cases) });
     if (json) process.stdout.write(`${JSON.stringify({ adapter: r.summary.adapter, software: r.summary.software, speedTargetsApply: r.summary.speedTargetsApply, cases: r.summary.cases ?? [], targets: TARGETS }, null, 2)}\n`);
   } finally {
-    stop();
+    vite.close();
   }
 }

@@ -67,8 +67,6 @@ await lib.init();
 const cases = benchCases(root, say);
 
 const vite = await startVite(root);
-const stopVite = () => vite.child.kill('SIGTERM');
-process.on('exit', stopVite);
 const built = await startBuiltBench(root, ['bench', 'index']);
 const browser = await chromium.launch({ executablePath: ensureBrowser(), args: CHROMIUM_ARGS, headless: true });
 const context = await browser.newContext();
@@ -309,7 +307,7 @@ for (const s of SECTIONS) {
 
 await browser.close();
 await built.close();
-stopVite();
+vite.close();
 results.machine.loadAfter = loadavg()[0];
 say(`load average after: ${results.machine.loadAfter.toFixed(2)} (1 min; this run's own work included)`);
 if (json) process.stdout.write(`${JSON.stringify(results, null, 2)}\n`);

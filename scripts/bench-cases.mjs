@@ -34,10 +34,15 @@ export function serveCases(context, cases) {
   });
 }
 
-/** Starts vite on 127.0.0.1 (a secure context, for WebGPU) with the page tests' config; resolves to { child, url }. Stop it by `child`. */
+/**
+ * Starts vite on 127.0.0.1 (a secure context, for WebGPU) with the page tests' config; resolves
+ * to { url, close() }. Also stopped on exit, as startBuiltBench's folder is removed.
+ */
 export function startVite(root) {
   const args = ['--config', 'tests/browser/vite.config.mjs', '--port', '0', '--strictPort', '--bypass-lock', '--host', '127.0.0.1'];
   const child = spawn(join(root, 'node_modules', '.bin', 'vite'), args, { cwd: root, env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' }, stdio: ['ignore', 'pipe', 'pipe'] });
+  const close = () => child.kill('SIGTERM');
+  process.on('exit', close);
   return new Promise((resolve, reject) => {
     let out = '';
     const timer = setTimeout(() => reject(new Error(`vite did not start in 60 s:\n${out}`)), 60_000);
@@ -46,7 +51,7 @@ export function startVite(root) {
       const m = /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
       if (m) {
         clearTimeout(timer);
-        resolve({ child, url: m[1] });
+        resolve({ url: m[1], close });
       }
     };
     child.stdout.on('data', look);
