@@ -117,26 +117,15 @@ pub fn point_magnitudes3(cage: &Cage3, pose: &Pose3, global: &Pose3, nu: f64) ->
 /// variations `λ_j − λ̄` (which contains 0), so that no face's stretch leaves the range of
 /// stretches the pose shows, whatever the cage.
 pub fn stretch_field<const D: usize>(arms: &[[f64; D]], w: &[f64], lambda: &[f64]) -> (f64, Vec<f64>) {
-    let total: f64 = w.iter().sum();
-    let mean = lambda.iter().zip(w).map(|(l, wk)| wk * l).sum::<f64>() / total;
-    let mut s = [[0.0; D]; D];
-    let mut r = [0.0; D];
-    let (mut lo, mut hi) = (0.0f64, 0.0f64);
-    for (k, x) in arms.iter().enumerate() {
-        let dev = lambda[k] - mean;
-        lo = lo.min(dev);
-        hi = hi.max(dev);
-        for i in 0..D {
-            r[i] += w[k] * dev * x[i];
-            for j in 0..D {
-                s[i][j] += w[k] * x[i] * x[j];
-            }
-        }
-    }
-    let si = sym_pinv(s);
-    let g: [f64; D] = std::array::from_fn(|i| (0..D).map(|j| si[i][j] * r[j]).sum());
-    let var = arms.iter().map(|x| (0..D).map(|i| g[i] * x[i]).sum::<f64>().max(lo).min(hi)).collect();
-    (mean, var)
+    let (mean, g) = LinearFit::new(arms, w).fit(|k| lambda[k]);
+    (mean, variations(arms, lambda, mean, g))
+}
+
+/// The variations `g · x̂_k` of the fit `(mean, g)` to `lambda`, each limited to the range of
+/// the data's own variations `λ_j − λ̄` (which contains 0).
+fn variations<const D: usize>(arms: &[[f64; D]], lambda: &[f64], mean: f64, g: [f64; D]) -> Vec<f64> {
+    let (lo, hi) = lambda.iter().fold((0.0f64, 0.0f64), |(lo, hi), l| (lo.min(l - mean), hi.max(l - mean)));
+    arms.iter().map(|x| (0..D).map(|i| g[i] * x[i]).sum::<f64>().max(lo).min(hi)).collect()
 }
 
 /// `δ_k = m(η̄_k + v_k, λ̄) − m(η̄_k, λ^g_k) = 2 [(1 + c) v_k + c (d − 1)(λ̄ − λ^g_k)]`,
@@ -145,28 +134,47 @@ pub fn stretch_field<const D: usize>(arms: &[[f64; D]], w: &[f64], lambda: &[f64
 /// `λ^g_k = s` (step 5 with 2μ = 2; η̄ cancels).
 fn increments<const D: usize>(dim: usize, arms: &[[f64; D]], w: &[f64], lambda: &[f64], cay: &[[f64; 3]], global: &[f64], nu: f64) -> Vec<f64> {
     let c = nu / (1.0 - 2.0 * nu);
-    let (mean, var) = stretch_field(arms, w, lambda);
-    let share = bending_share(arms, w, lambda, cay);
+    let fit = LinearFit::new(arms, w);
+    let (mean, g) = fit.fit(|k| lambda[k]);
+    let var = variations(arms, lambda, mean, g);
+    let share = share_of(&fit, mean, g, cay);
     var.iter().zip(global).map(|(v, g)| 2.0 * ((1.0 + c) * share * v + c * (dim - 1) as f64 * (mean - g))).collect()
 }
 
-/// The `w`-weighted least-squares fit `a + g · x̂` of `values` at the points `arms` (whose
-/// weighted mean is zero): the weighted mean `a` and `g = S⁺ Σ_k w_k (values_k − a) x̂_k`.
-fn linear_fit<const D: usize>(arms: &[[f64; D]], w: &[f64], values: &[f64]) -> (f64, [f64; D]) {
-    let total: f64 = w.iter().sum();
-    let mean = values.iter().zip(w).map(|(l, wk)| wk * l).sum::<f64>() / total;
-    let mut s = [[0.0; D]; D];
-    let mut r = [0.0; D];
-    for (k, x) in arms.iter().enumerate() {
-        for i in 0..D {
-            r[i] += w[k] * (values[k] - mean) * x[i];
-            for j in 0..D {
-                s[i][j] += w[k] * x[i] * x[j];
+/// The `w`-weighted least-squares fits `a + g · x̂` of values at the points `arms` (whose
+/// weighted mean is zero): the weighted mean `a` and `g = S⁺ Σ_k w_k (values_k − a) x̂_k`,
+/// `S⁺` formed once for all the fits of a pose.
+struct LinearFit<'a, const D: usize> {
+    arms: &'a [[f64; D]],
+    w: &'a [f64],
+    total: f64,
+    si: [[f64; D]; D],
+}
+
+impl<'a, const D: usize> LinearFit<'a, D> {
+    fn new(arms: &'a [[f64; D]], w: &'a [f64]) -> Self {
+        let mut s = [[0.0; D]; D];
+        for (x, wk) in arms.iter().zip(w) {
+            for i in 0..D {
+                for j in 0..D {
+                    s[i][j] += wk * x[i] * x[j];
+                }
             }
         }
+        LinearFit { arms, w, total: w.iter().sum(), si: sym_pinv(s) }
     }
-    let si = sym_pinv(s);
-    (mean, std::array::from_fn(|i| (0..D).map(|j| si[i][j] * r[j]).sum()))
+
+    /// The fit `(a, g)` of the values `value(k)` at the faces `k`.
+    fn fit(&self, value: impl Fn(usize) -> f64) -> (f64, [f64; D]) {
+        let mean = self.w.iter().enumerate().map(|(k, wk)| wk * value(k)).sum::<f64>() / self.total;
+        let mut r = [0.0; D];
+        for (k, (x, wk)) in self.arms.iter().zip(self.w).enumerate() {
+            for i in 0..D {
+                r[i] += wk * (value(k) - mean) * x[i];
+            }
+        }
+        (mean, std::array::from_fn(|i| (0..D).map(|j| self.si[i][j] * r[j]).sum()))
+    }
 }
 
 /// The share of the stretch field's variation that the pose's rotations confirm as bending
@@ -177,10 +185,16 @@ fn linear_fit<const D: usize>(arms: &[[f64; D]], w: &[f64], values: &[f64]) -> (
 /// factor `g · g_b / |g|²` of the stretch field's gradient `g` towards it, limited to
 /// `[0, 1]`, and 0 where the field has no variation.
 pub fn bending_share<const D: usize>(arms: &[[f64; D]], w: &[f64], lambda: &[f64], cay: &[[f64; 3]]) -> f64 {
-    let (mean, g) = linear_fit(arms, w, lambda);
+    let fit = LinearFit::new(arms, w);
+    let (mean, g) = fit.fit(|k| lambda[k]);
+    share_of(&fit, mean, g, cay)
+}
+
+/// [`bending_share`] from the fit `(mean, g)` of the stretches.
+fn share_of<const D: usize>(fit: &LinearFit<D>, mean: f64, g: [f64; D], cay: &[[f64; 3]]) -> f64 {
     // h[l][k] = ∂_k c_l.
-    let h: [[f64; D]; 3] = std::array::from_fn(|l| linear_fit(arms, w, &cay.iter().map(|c| c[l]).collect::<Vec<_>>()).1);
-    let curl: Vec<f64> = if D == 2 { vec![h[2][1], -h[2][0]] } else { vec![h[2][1] - h[1][2], h[0][2] - h[2][0], h[1][0] - h[0][1]] };
+    let h: [[f64; D]; 3] = std::array::from_fn(|l| fit.fit(|k| cay[k][l]).1);
+    let curl: [f64; 3] = if D == 2 { [h[2][1], -h[2][0], 0.0] } else { [h[2][1] - h[1][2], h[0][2] - h[2][0], h[1][0] - h[0][1]] };
     let gg: f64 = g.iter().map(|x| x * x).sum();
     if gg <= 0.0 {
         return 0.0;
