@@ -70,6 +70,14 @@ beforeAll(async () => {
 
 const base = ['deform', '--mesh', 'mesh.obj', '--cage', 'cage.obj'];
 
+/** Writes MESH as `name` with some of its vertices (0-based index → `v` record) moved. */
+function writeMoved(name: string, moved: Record<number, string>) {
+  const lines = MESH.split('\n');
+  const vAt = lines.flatMap((l, i) => (l.startsWith('v ') ? [i] : []));
+  for (const [k, v] of Object.entries(moved)) lines[vAt[Number(k)]] = v;
+  write(name, lines.join('\n'));
+}
+
 describe('chunks and threads give the bytes of the whole-matrix run', () => {
   it('3D Somigliana: any chunk size and thread count equal the library (f64) byte for byte', () => {
     const want = libraryOutput(MESH, BAR_CAGE, model(POSES[0]), 'somigliana', { blend: 0.5, sigma: 1 });
@@ -126,11 +134,7 @@ describe('chunks and threads give the bytes of the whole-matrix run', () => {
   });
 
   it('points outside the cage: the count and first indices of the whole run, whatever the chunks; no output left', () => {
-    const lines = MESH.split('\n');
-    const vAt = lines.flatMap((l, i) => (l.startsWith('v ') ? [i] : []));
-    lines[vAt[700]] = 'v 9 0 0';
-    lines[vAt[1400]] = 'v 0 0 -4';
-    write('far.obj', lines.join('\n'));
+    writeMoved('far.obj', { 700: 'v 9 0 0', 1400: 'v 0 0 -4' });
     for (const [threads, chunk] of [['1', '64'], ['2', '1'], ['2', '700']]) {
       const r = cli('deform', '--mesh', 'far.obj', '--cage', 'cage.obj', '--deformed-cage', POSES[0], '--out', 'far-out.obj', '--threads', threads, '--chunk', chunk);
       expectCliError(r, 1, /2 of 1500 points lie outside or on the cage \(first: 700, 1400\)/);
@@ -139,11 +143,7 @@ describe('chunks and threads give the bytes of the whole-matrix run', () => {
   });
 
   it('a chunk outside the cage that a worker was given while the mesh was read: the same whole-run message', () => {
-    const lines = MESH.split('\n');
-    const vAt = lines.flatMap((l, i) => (l.startsWith('v ') ? [i] : []));
-    lines[vAt[3]] = 'v 0 5 0';
-    lines[vAt[1400]] = 'v 0 0 -4';
-    write('far3.obj', lines.join('\n'));
+    writeMoved('far3.obj', { 3: 'v 0 5 0', 1400: 'v 0 0 -4' });
     // Chunks of 2: the worker's second chunk, [2, 4), holds point 3.
     const r = cli('deform', '--mesh', 'far3.obj', '--cage', 'cage.obj', '--deformed-cage', POSES[0], '--out', 'far3-out.obj', '--threads', '2', '--chunk', '2');
     expectCliError(r, 1, /2 of 1500 points lie outside or on the cage \(first: 3, 1400\)/);
