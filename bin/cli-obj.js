@@ -14,15 +14,14 @@ const POINTS_SEEN = 1024;
 /**
  * The lines of a file, read in blocks: `next()` gives the next line (without its `\n` and one
  * `\r` before it, as `split(/\r?\n/)` gives them) or `null` after the last one. A file ending
- * with `\n` has an empty last line, as with `split`. `hash`, if given, sees every byte.
+ * with `\n` has an empty last line, as with `split`.
  */
 export class LineReader {
-  constructor(path, hash = null) {
+  constructor(path) {
     this.path = path;
     this.fd = openSync(path, 'r');
     this.buf = Buffer.allocUnsafe(BLOCK);
     this.decoder = new StringDecoder('utf8');
-    this.hash = hash;
     this.lines = [];
     this.at = 0;
     this.rest = '';
@@ -54,7 +53,6 @@ export class LineReader {
       this.fd = -1;
       return;
     }
-    if (this.hash) this.hash.update(this.buf.subarray(0, n));
     const text = this.rest + this.decoder.write(this.buf.subarray(0, n));
     const parts = text.split('\n');
     this.rest = parts.pop();
