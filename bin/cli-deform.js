@@ -1,8 +1,8 @@
 // `somigliana deform`: the coordinates are computed in chunks of points, every pose is applied
 // to each chunk and written out, and the chunk is freed, so memory stays bounded by a chunk per
-// thread whatever the number of points; chunks are spread over worker threads. Each point's
-// coordinates and deformation depend on that point alone, so the output does not depend on the
-// chunk size or the number of threads.
+// thread whatever the number of points; chunks are spread over this thread and worker threads.
+// Each point's coordinates and deformation depend on that point alone, so the output does not
+// depend on the chunk size or the number of threads.
 import { existsSync, mkdirSync, statSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
 import { basename, dirname, join } from 'node:path';
@@ -349,7 +349,6 @@ async function deform(o, lib, codes, pool, at) {
       );
     }
   } finally {
-    pool?.close();
     cage.dispose();
   }
 }

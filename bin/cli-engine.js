@@ -1,6 +1,6 @@
 // One chunk of a streamed deformation: the coordinates of a block of points, every requested
 // pose applied to them, the results formatted as OBJ `v` records, and the coordinates freed.
-// The same code runs in the main thread (--threads 1) and in each worker thread.
+// The same code runs in the main thread and in each worker thread.
 import { vertexBytes } from './cli-obj.js';
 
 /**
