@@ -248,7 +248,7 @@ if (star && !skip.has('editor')) try {
   const editorRounds = [];
   // As above, each round measures both twice in mirrored order (pool, editor, editor, pool) and keeps the faster.
   for (let r = 0; r < (quick ? 1 : rounds); r++) {
-    const bp = await openPage();
+    const bp = await openPage('bench.html', built.url);
     await bp.evaluate(([id, u]) => window.__bench.load(id, u.mesh, u.cage), [star.id, star.urls]);
     if (quick) await bp.evaluate(([id, n]) => window.__bench.truncate(id, n), [star.id, star.points]);
     const poolRun = async () => (await bp.evaluate(([id, w]) => window.__bench.pool(id, w, { prestart: true }), [star.id, workers])).ms;
