@@ -89,8 +89,8 @@ pub fn check_points(cage: &AnyCage, method: Method, points: &[f64], offset: usiz
 /// checked as there.
 struct Inside3<'a> {
     cage: &'a Cage3,
-    /// Per face `(b − a) × (c − a)` and its length.
-    normals: Vec<(DVec3, f64)>,
+    /// Per face `(b − a) × (c − a)`.
+    normals: Vec<DVec3>,
     /// Per face: corner `a`, the normal `(b − a) × (c − a)` and `1e-12 × diameter × |normal|`.
     planes: Vec<[f64; 7]>,
     /// Per face: `[y_min, y_max, z_min, z_max, x_max]` of its corners.
@@ -103,14 +103,7 @@ struct Inside3<'a> {
 
 impl<'a> Inside3<'a> {
     fn new(cage: &'a Cage3) -> Inside3<'a> {
-        let normals: Vec<(DVec3, f64)> = cage
-            .faces
-            .iter()
-            .map(|&[a, b, c]| {
-                let n = (cage.verts[b] - cage.verts[a]).cross(cage.verts[c] - cage.verts[a]);
-                (n, n.length())
-            })
-            .collect();
+        let normals: Vec<DVec3> = cage.faces.iter().map(|&[a, b, c]| (cage.verts[b] - cage.verts[a]).cross(cage.verts[c] - cage.verts[a])).collect();
         let bounds = cage
             .faces
             .iter()
@@ -121,11 +114,15 @@ impl<'a> Inside3<'a> {
             .collect();
         let zero = ([F2::splat(0.0); 3], F2::splat(0.0));
         let eps = 1e-12 * cage.diameter;
-        let planes = cage.faces.iter().zip(&normals).map(|(f, &(n, nl)): (&[usize; 3], &(DVec3, f64))| {
-            let a = cage.verts[f[0]];
-            [a.x, a.y, a.z, n.x, n.y, n.z, eps * nl]
-        });
-        let planes = planes.collect();
+        let planes = cage
+            .faces
+            .iter()
+            .zip(&normals)
+            .map(|(f, n)| {
+                let a = cage.verts[f[0]];
+                [a.x, a.y, a.z, n.x, n.y, n.z, eps * n.length()]
+            })
+            .collect();
         Inside3 { cage, normals, planes, bounds, area_margin: 1e-10 * cage.diameter * cage.diameter, r: vec![zero; cage.verts.len()] }
     }
 
@@ -138,7 +135,7 @@ impl<'a> Inside3<'a> {
         let x_margin = 1e-9 * c.diameter;
         let area = |p: DVec3, q: DVec3| (q.y - p.y) * (x.z - p.z) - (q.z - p.z) * (x.y - p.y);
         let mut count = 0;
-        for ((&[a, b, cc], bd), &(n, _)) in c.faces.iter().zip(&self.bounds).zip(&self.normals) {
+        for ((&[a, b, cc], bd), &n) in c.faces.iter().zip(&self.bounds).zip(&self.normals) {
             if x.y < bd[0] || x.y > bd[1] || x.z < bd[2] || x.z > bd[3] || x.x > bd[4] {
                 continue;
             }
