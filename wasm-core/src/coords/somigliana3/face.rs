@@ -19,19 +19,12 @@ pub struct FaceContribution<T = f64> {
     pub g: [T; 3],
 }
 
+/// `acc += a m`.
 #[inline(always)]
 fn axpy3<T: Lane>(acc: &mut Sym2<T>, a: T, m: &Sym2<T>) {
     acc[0] += a * m[0];
     acc[1] += a * m[1];
     acc[2] += a * m[2];
-}
-
-/// `acc += a m` for a constant `a` and a point-dependent `m`.
-#[inline(always)]
-fn axpy3c<T: Lane>(acc: &mut Sym2<T>, a: T, m: &Sym2<T>) {
-    acc[0] += m[0] * a;
-    acc[1] += m[1] * a;
-    acc[2] += m[2] * a;
 }
 
 /// `u a + v b + w c` for constant vectors and point-dependent weights, component `i`.
@@ -117,8 +110,8 @@ pub(super) fn face_contribution_by<T: Lane>(f: &Consts<T>, corners: [&CornerR<T>
         axpy3(&mut me, s * s * e30, &mm);
         axpy3(&mut me, s * 2.0 * e31, &mt);
         axpy3(&mut me, e32, &tt);
-        axpy3c(&mut r3x, mx, &me);
-        axpy3c(&mut r3y, my, &me);
+        axpy3(&mut r3x, mx, &me);
+        axpy3(&mut r3y, my, &me);
     };
     edge(0);
     edge(1);
