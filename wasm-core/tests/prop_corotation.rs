@@ -86,43 +86,6 @@ fn inside3(cage: &Cage3, samples: &[(f64, f64, f64)]) -> Vec<f64> {
         .collect()
 }
 
-fn samples3(n: usize) -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
-    prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0), n)
-}
-
-fn jitter(n: usize, r: f64) -> impl Strategy<Value = Vec<f64>> {
-    prop::collection::vec(-r..r, n)
-}
-
-fn similarity3() -> impl Strategy<Value = Sim3> {
-    let q = prop_oneof![4 => rotation(), 1 => rotation().prop_map(|q| DQuat::from_axis_angle(q.xyz().normalize_or(DVec3::Z), PI))];
-    (0.3f64..3.0, q, -5.0f64..5.0, -5.0f64..5.0, -5.0f64..5.0).prop_map(|(s, q, x, y, z)| Sim3 { s, q, t: DVec3::new(x, y, z) })
-}
-
-fn cage2() -> impl Strategy<Value = (String, Cage2)> {
-    let fixed = (0usize..4).prop_map(|i| {
-        let (name, v) = common::polygons().swap_remove(i);
-        (name.to_string(), v)
-    });
-    let shape = prop_oneof![fixed, convex_polygon(12).prop_map(|v| ("random convex".to_string(), v)), star_polygon(12).prop_map(|v| ("random star-shaped".to_string(), v))];
-    (shape, any::<bool>()).prop_map(|((name, mut v), reverse)| {
-        if reverse {
-            v.reverse();
-        }
-        let c = Cage2::new(&flat2(&v)).unwrap_or_else(|e| panic!("{name}: {e}"));
-        (name, c)
-    })
-}
-
-fn similarity2() -> impl Strategy<Value = Sim2> {
-    let angle = prop_oneof![4 => -3.1f64..3.1, 1 => Just(PI)];
-    (0.3f64..3.0, angle, -5.0f64..5.0, -5.0f64..5.0).prop_map(|(s, angle, x, y)| Sim2 { s, angle, t: DVec2::new(x, y) })
-}
-
-fn points2(cage: &Cage2, probes: &[Probe2]) -> Vec<f64> {
-    place2(cage, probes).iter().flat_map(|(p, _)| [p.x, p.y]).collect()
-}
-
 /// A generic 3D pose: every vertex moved, and a bend.
 fn pose_of3(cage: &Cage3, jit: &[f64]) -> Vec<DVec3> {
     let d = cage.diameter;

@@ -23,7 +23,6 @@ use glam::{DQuat, DVec2, DVec3};
 use prop_support::check;
 use prop_support::geometry::*;
 use proptest::prelude::*;
-use somigliana_core::cage2::Cage2;
 use somigliana_core::cage3::Cage3;
 use somigliana_core::coords::somigliana3::somigliana3_point;
 use somigliana_core::deform::somigliana2::pose2;
@@ -98,21 +97,6 @@ fn inside3(cage: &Cage3, samples: &[(f64, f64, f64)]) -> Vec<f64> {
         .filter(|p| cage.contains(*p) && cage.boundary_distance(*p) > 1e-3 * cage.diameter)
         .flat_map(|p| p.to_array())
         .collect()
-}
-
-fn samples3(n: usize) -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
-    prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0), n)
-}
-
-fn jitter(n: usize, r: f64) -> impl Strategy<Value = Vec<f64>> {
-    prop::collection::vec(-r..r, n)
-}
-
-/// A similarity with scale in [0.3, 3], a random rotation (sometimes exactly a half turn),
-/// and a shift in [−5, 5]³.
-fn similarity3() -> impl Strategy<Value = Sim3> {
-    let q = prop_oneof![4 => rotation(), 1 => rotation().prop_map(|q| DQuat::from_axis_angle(q.xyz().normalize_or(DVec3::Z), PI))];
-    (0.3f64..3.0, q, -5.0f64..5.0, -5.0f64..5.0, -5.0f64..5.0).prop_map(|(s, q, x, y, z)| Sim3 { s, q, t: DVec3::new(x, y, z) })
 }
 
 // ---------------------------------------------------------------- 3D guarantees
@@ -251,32 +235,6 @@ fn f32_storage_matches_f64_storage_on_every_mode() {
 }
 
 // ---------------------------------------------------------------- 2D
-
-/// A 2D cage: a fixed test polygon or a random convex or star-shaped one, in either
-/// orientation.
-fn cage2() -> impl Strategy<Value = (String, Cage2)> {
-    let fixed = (0usize..4).prop_map(|i| {
-        let (name, v) = common::polygons().swap_remove(i);
-        (name.to_string(), v)
-    });
-    let shape = prop_oneof![fixed, convex_polygon(12).prop_map(|v| ("random convex".to_string(), v)), star_polygon(12).prop_map(|v| ("random star-shaped".to_string(), v))];
-    (shape, any::<bool>()).prop_map(|((name, mut v), reverse)| {
-        if reverse {
-            v.reverse();
-        }
-        let c = Cage2::new(&flat2(&v)).unwrap_or_else(|e| panic!("{name}: {e}"));
-        (name, c)
-    })
-}
-
-fn similarity2() -> impl Strategy<Value = Sim2> {
-    let angle = prop_oneof![4 => -3.1f64..3.1, 1 => Just(PI)];
-    (0.3f64..3.0, angle, -5.0f64..5.0, -5.0f64..5.0).prop_map(|(s, angle, x, y)| Sim2 { s, angle, t: DVec2::new(x, y) })
-}
-
-fn points2(cage: &Cage2, probes: &[Probe2]) -> Vec<f64> {
-    place2(cage, probes).iter().flat_map(|(p, _)| [p.x, p.y]).collect()
-}
 
 #[test]
 fn similarity_guarantees_2d_for_every_mode() {
